@@ -1,13 +1,15 @@
 //! Writes the example grip-motion file `models/grip_swing_example.csv` from a simulated
-//! golfer swing: the default golfer with the default (rigid) club and the reference timings
-//! (02-golfer.md), from address at rest to the head's lowest point in the downswing; the grip
-//! point and the grip frame's Y-X-Z Euler angles at every accepted integration step.
+//! golfer swing: the default golfer with the default (rigid) club and the stored optimised
+//! timings (`models/best_swing.toml`, written by `golfsim optimize`), from address at rest to
+//! the head's lowest point in the downswing; the grip point and the grip frame's Y-X-Z Euler
+//! angles at every accepted integration step.
 //!
 //! `cargo run -p golfsim --profile test --example grip_motion [-- OUT.csv]`
 use golfsim::club::ClubParams;
 use golfsim::golfer::model::GolferModel;
 use golfsim::golfer::swing::SwingOptions;
-use golfsim::golfer::{GolferParams, GolferTorques, SwingTimings};
+use golfsim::golfer::{GolferParams, GolferTorques};
+use golfsim::params::Scenario;
 use golfsim::shaft::grip_kinematics::GripKinematics;
 
 fn main() {
@@ -15,7 +17,11 @@ fn main() {
         .nth(1)
         .unwrap_or_else(|| "models/grip_swing_example.csv".into());
     let p = GolferParams::default();
-    let timings = SwingTimings::default();
+    let stored = Scenario::load(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/best_swing.toml").as_ref(),
+    )
+    .expect("models/best_swing.toml");
+    let timings = stored.swing.timings.expect("stored timings");
     let model = GolferModel::new(&p, &ClubParams::default(), timings.h_p).expect("golfer model");
     let address = model.solve_address().expect("address");
     let torques = GolferTorques::new(&p, &timings).expect("torques");
@@ -32,10 +38,10 @@ fn main() {
     let stop = format!("{:?}", swing.stop);
     let comment = [
         "Grip kinematics of a simulated swing (golfsim example grip_motion):",
-        "default golfer, default rigid club, reference timings (02-golfer.md), from address",
-        "at rest to the head CG's lowest point in the downswing; every accepted step of the",
-        "integration (rtol 1e-9, steps <= 1 ms). Grip point in the world [m]; grip frame",
-        "R_WG = R_Y(rot_y) R_X(rot_x) R_Z(rot_z) [deg]. Format: docs/shaft.md.",
+        "default golfer, default rigid club, the stored optimised swing (models/best_swing.toml),",
+        "from address at rest to the head CG's lowest point in the downswing; every accepted",
+        "step of the integration (rtol 1e-9, steps <= 1 ms). Grip point in the world [m]; grip",
+        "frame R_WG = R_Y(rot_y) R_X(rot_x) R_Z(rot_z) [deg]. Format: docs/shaft.md.",
     ];
     let stop_line = format!("swing stop: {stop}");
     let mut lines: Vec<&str> = comment.to_vec();

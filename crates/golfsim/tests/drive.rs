@@ -300,3 +300,70 @@ fn drive_json_has_the_09_interface_keys() {
     let v = discard_json(&d, &SwingTimings::default(), 0.0);
     assert_eq!(v["discarded"]["reason"], "too_close_to_body");
 }
+
+/// The golfer swinging the flexible club (`drive.shaft = "ritz"`): the `auto` integrator
+/// picks the explicit method for `u0111` (no stiff mode) and the implicit one for `u0333`
+/// (overdamped second torsion mode), and on `u0111` the two integrators give the same drive.
+#[test]
+fn flexible_club_drive_u0111_explicit_and_implicit_agree_on_carry_to_0_1_yd() {
+    use golfsim::drive::PhaseTimes;
+    use golfsim::impact::full_club::FullClubShaft;
+    use golfsim::ode::{MethodChoice as SwingMethod, STIFF_RATE_PER_S};
+    use golfsim::shaft::RitzCounts;
+    let flexible = |counts: &str, method: SwingMethod| {
+        model(|s| {
+            s.drive.shaft = FullClubShaft::Ritz;
+            s.drive.swing_method = method;
+            s.club.shaft.coordinates = RitzCounts::parse(counts).unwrap();
+        })
+    };
+    // The stored best swing (optimised with the rigid club; the FEASIBLE fixture misses the
+    // ball with the flexible club: its head's lowest point stays 0.46 m up).
+    let stored = Scenario::load(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/best_swing.toml").as_ref(),
+    )
+    .expect("models/best_swing.toml");
+    let best = stored.swing.timings.expect("stored timings");
+    let mut runs = Vec::new();
+    for method in [SwingMethod::Auto, SwingMethod::Sdirk4] {
+        let m = flexible("u0111", method);
+        let run = m.run(&best, &mut PhaseTimes::default()).expect("swing");
+        let rate = run.golfer.stiffest_elastic_rate_per_s;
+        assert!(
+            rate > 100.0 && rate < STIFF_RATE_PER_S,
+            "u0111 stiffest rate {rate} 1/s (first torsion mode, expected about 236)"
+        );
+        let o = run
+            .result
+            .as_ref()
+            .expect("feasible with the flexible club");
+        let history = m.swing_history(&run, o.impact_time_s);
+        let deflections = m.shaft_deflections(&run, &history);
+        let peak_lead = deflections.iter().map(|d| d[0].abs()).fold(0.0, f64::max);
+        assert!(
+            peak_lead > 1e-3,
+            "the shaft bends in the swing: peak lead {peak_lead} m"
+        );
+        runs.push((o.flight.carry_m, run.swing.solution.stats));
+    }
+    let ((c_explicit, st_e), (c_implicit, st_i)) = (runs[0], runs[1]);
+    eprintln!(
+        "u0111 carry: explicit {c_explicit} m ({st_e:?}), implicit {c_implicit} m ({st_i:?})"
+    );
+    assert_eq!(
+        st_e.lu_factorisations, 0,
+        "auto picked the explicit method for u0111"
+    );
+    assert!(st_i.lu_factorisations > 0);
+    assert!(
+        (c_explicit - c_implicit).abs() < 0.1 * M_PER_YD,
+        "u0111 carry: Dormand-Prince {c_explicit} m vs SDIRK4 {c_implicit} m (limit 0.1 yd)"
+    );
+    let stiff = flexible("u0333", SwingMethod::Auto);
+    let run = stiff.run(&best, &mut PhaseTimes::default()).expect("swing");
+    assert!(run.golfer.stiffest_elastic_rate_per_s > STIFF_RATE_PER_S);
+    assert!(
+        run.swing.solution.stats.lu_factorisations > 0,
+        "auto picked SDIRK4 for u0333"
+    );
+}

@@ -263,7 +263,12 @@ fn the_shipped_example_file_is_valid_and_drives_the_rigid_club_along_the_golfers
     let mb = club.model();
     let mut scratch = mb.scratch();
     let golfer = golfsim::golfer::GolferParams::default();
-    let timings = golfsim::golfer::SwingTimings::default();
+    // The file is the stored optimised swing's grip motion (examples/grip_motion.rs).
+    let stored = golfsim::params::Scenario::load(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/best_swing.toml").as_ref(),
+    )
+    .unwrap();
+    let timings = stored.swing.timings.unwrap();
     let model = golfsim::golfer::model::GolferModel::new(
         &golfer,
         &golfsim::club::ClubParams::default(),

@@ -626,3 +626,72 @@ fn spin_up_full_30_s_ws6_and_ws10_ritz_u0300_vs_40_segment_chain_within_5_percen
         assert!(rel < 0.05, "w_s = {ws}: {rel:e} of the peak (tol 5 %)");
     }
 }
+
+/// The Ritz body's closed-form kinematics against the engine's generic dual-number
+/// differentiation of its poses, at large random deflections and rates, for several
+/// coordinate counts, with and without foreshortening.
+#[test]
+fn ritz_closed_form_kinematics_equal_dual_number_path_1e_12() {
+    use golfsim::multibody::{FlexibleBody, PoseKinematics};
+    use rand::{Rng, SeedableRng};
+    let shaft = ShaftParams::default().compile().unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    for counts in ["u0111", "u1221", "u0333", "u2434"] {
+        let counts = RitzCounts::parse(counts).unwrap();
+        let beam = RitzBeam::from_shaft_with_basis(
+            &shaft,
+            BeamMount::default(),
+            counts,
+            golfsim::shaft::ritz::ShapeBasis::ScaledLegendre,
+        )
+        .unwrap();
+        for fore in [true, false] {
+            let body = RitzFlexibleBody::new(&beam);
+            let body = if fore {
+                body
+            } else {
+                body.without_foreshortening()
+            };
+            let n = body.coordinate_count();
+            let mut closed = PoseKinematics::new(&body);
+            let mut dual = PoseKinematics::new(&body);
+            for _ in 0..5 {
+                let eta: Vec<f64> = (0..n).map(|_| rng.gen_range(-0.3..0.3)).collect();
+                let eta_dot: Vec<f64> = (0..n).map(|_| rng.gen_range(-20.0..20.0)).collect();
+                assert!(body.kinematics(&eta, &eta_dot, &mut closed));
+                dual.differentiate(&body, &eta, &eta_dot);
+                let mut worst = 0.0_f64;
+                for k in 0..closed.pose_count() {
+                    worst = worst.max((closed.rotation[k] - dual.rotation[k]).abs().max());
+                    worst = worst.max((closed.position[k] - dual.position[k]).abs().max());
+                    for (x, y) in [
+                        (&closed.angular_velocity[k], &dual.angular_velocity[k]),
+                        (&closed.linear_velocity[k], &dual.linear_velocity[k]),
+                        (&closed.angular_bias[k], &dual.angular_bias[k]),
+                        (&closed.linear_bias[k], &dual.linear_bias[k]),
+                    ] {
+                        worst = worst.max((x - y).abs().max() / (1.0 + y.norm()));
+                    }
+                    for j in 0..n {
+                        let i = k * n + j;
+                        worst = worst
+                            .max(
+                                (closed.partial_angular[i] - dual.partial_angular[i])
+                                    .abs()
+                                    .max(),
+                            )
+                            .max(
+                                (closed.partial_linear[i] - dual.partial_linear[i])
+                                    .abs()
+                                    .max(),
+                            );
+                    }
+                }
+                assert!(
+                    worst < 1e-12,
+                    "{counts:?} foreshortening {fore}: closed form vs dual numbers differ by {worst:e} (limit 1e-12)"
+                );
+            }
+        }
+    }
+}

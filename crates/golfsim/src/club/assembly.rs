@@ -282,6 +282,42 @@ impl ClubAssembly {
         self.ritz.as_ref()
     }
 
+    /// The largest decay or oscillation rate `|lambda|` [1/s] among the shaft's elastic
+    /// modes, an indicator of how stiff the equations of a swing are: 0 for the rigid shaft,
+    /// infinite for the segment chain (its short segments make it stiff), and for the Ritz
+    /// beam the clamped-club modes ([`crate::shaft::ratings::modes`], with the frequency
+    /// test's default 200 g head as the tip body) with stiffness-proportional damping: an
+    /// underdamped mode decays at `omega`-scale rates (`|lambda| = omega`), an overdamped one
+    /// (`beta omega / 2 > 1`) has the fast root `omega (zeta + sqrt(zeta^2 - 1))`, about
+    /// `beta omega^2`. Default shaft: `u0111` 236 1/s (not stiff), `u0222` 5.3e5, `u0333`
+    /// 1.6e6 (the second torsion mode is overdamped).
+    pub fn stiffest_elastic_rate_per_s(&self) -> f64 {
+        match &self.ritz {
+            Some(body) => {
+                let beam = body.beam();
+                let tip = crate::shaft::TipBody::default_driver_head();
+                let modes = crate::shaft::ratings::modes(beam, Some(&tip), None);
+                let beta = beam.damping_beta_s();
+                modes
+                    .omega_radps
+                    .iter()
+                    .map(|&w| {
+                        let zeta = 0.5 * beta * w;
+                        if zeta <= 1.0 {
+                            w
+                        } else {
+                            w * (zeta + (zeta * zeta - 1.0).sqrt())
+                        }
+                    })
+                    .fold(0.0, f64::max)
+            }
+            None => match self.model {
+                ShaftModel::Rigid => 0.0,
+                _ => f64::INFINITY,
+            },
+        }
+    }
+
     /// Head CG frame (CG, axes of `H`) in the beam-axes frame at the hosel entry `K`:
     /// `(R_AH, p_A_cg)`.
     fn head_in_hosel_frame(&self) -> (Matrix3<f64>, Vector3<f64>) {

@@ -465,6 +465,7 @@ impl DriveModel {
             time_limit_s: p.swing_time_limit_s,
             ball_radius_m: self.ball_radius_m,
             max_tee_m: p.max_tee_height_m(),
+            method: p.swing_method.resolve(golfer.stiffest_elastic_rate_per_s),
         };
         let swing = run_swing(&golfer, &torques, &address, &settings)
             .map_err(|e| Self::failed(e.to_string()))?;

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::ode::MethodChoice;
+
 use super::strike::StrikeModel;
 use crate::error::Validator;
 use crate::golfer::SwingTimings;
@@ -68,6 +70,10 @@ pub struct DriveParams {
     pub swing_max_step_s: f64,
     /// The swing is stopped (and discarded) if it has not struck by then [s]. Default 2.0.
     pub swing_time_limit_s: f64,
+    /// Swing integrator. Default `auto`: the explicit Dormand-Prince 5(4) unless the shaft's
+    /// stiffest elastic rate exceeds [`crate::ode::STIFF_RATE_PER_S`], then the implicit SDIRK4
+    /// (docs/drive.md, "The flexible club in the swing").
+    pub swing_method: MethodChoice,
 }
 
 impl Default for DriveParams {
@@ -86,6 +92,7 @@ impl Default for DriveParams {
             swing_atol: 1e-6,
             swing_max_step_s: 0.01,
             swing_time_limit_s: 2.0,
+            swing_method: MethodChoice::Auto,
         }
     }
 }

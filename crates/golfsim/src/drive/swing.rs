@@ -87,7 +87,9 @@ struct DriveSwingSystem<'m> {
 }
 
 impl DriveSwingSystem<'_> {
-    /// `(club rate about the torso axis, head CG vertical velocity, ball-bottom height)`.
+    /// `(club rate about the torso axis, vertical velocity of the head CG as carried by the
+    /// grip (the undeflected club: the shaft's vibration does not make a lowest point),
+    /// ball-bottom height)`.
     fn measures(&mut self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         let nq = self.model.multibody.nq();
         self.state.t = t;
@@ -98,7 +100,7 @@ impl DriveSwingSystem<'_> {
         (
             c.club_angular_velocity_W
                 .dot(&self.model.geometry.torso_axis_W),
-            c.head_cg_velocity_W.z,
+            c.carried_head_cg_velocity_W.z,
             b,
         )
     }
@@ -173,6 +175,8 @@ pub struct SwingSettings {
     pub ball_radius_m: f64,
     /// Highest tee (ball-bottom height) [m].
     pub max_tee_m: f64,
+    /// Integration method.
+    pub method: crate::ode::Method,
 }
 
 /// Integrates the swing from `address` at rest.
@@ -210,6 +214,7 @@ pub fn run_swing(
         rtol: settings.rtol,
         atol: settings.atol,
         max_step_s: settings.max_step_s,
+        method: settings.method,
         record: Record::Dense,
         ..Default::default()
     };

@@ -164,6 +164,10 @@ pub struct GolferModel {
     pub universal: [Coordinate; 2],
     /// Fixed geometry.
     pub geometry: GolferGeometry,
+    /// The shaft's stiffest elastic rate [1/s]
+    /// ([`ClubAssembly::stiffest_elastic_rate_per_s`]; 0 for a rigid club): decides the
+    /// swing's integrator.
+    pub stiffest_elastic_rate_per_s: f64,
 }
 
 impl std::fmt::Debug for GolferModel {
@@ -258,7 +262,11 @@ impl GolferModel {
             )?),
             None => None,
         };
-        Self::build(params, head, rigid, assembly.as_ref(), h_p)
+        let mut model = Self::build(params, head, rigid, assembly.as_ref(), h_p)?;
+        model.stiffest_elastic_rate_per_s = assembly
+            .as_ref()
+            .map_or(0.0, ClubAssembly::stiffest_elastic_rate_per_s);
+        Ok(model)
     }
 
     fn build(
@@ -449,6 +457,7 @@ impl GolferModel {
             bodies,
             dofs,
             universal,
+            stiffest_elastic_rate_per_s: 0.0,
             geometry: GolferGeometry {
                 hip_W: hip,
                 lumbar_W,
@@ -502,6 +511,8 @@ impl GolferModel {
         let hb = Some(h.head_body);
         let R_WH = k.body_rotation(hb) * h.R_BH;
         let p_WG = k.point_position(hb, &h.points.head_cg);
+        let c = &self.club.points;
+        let carried_cg_B = h.p_B_grip + h.R_BG * (c.head_cg - c.grip);
         ClubKinematics {
             R_WG: k.body_rotation(gb) * h.R_BG,
             grip_W: k.point_position(gb, &h.p_B_grip),
@@ -510,6 +521,7 @@ impl GolferModel {
             face_centre_W: k.point_position(hb, &h.points.face_centre),
             head_cg_W: p_WG,
             head_cg_velocity_W: k.point_velocity(hb, &h.points.head_cg),
+            carried_head_cg_velocity_W: k.point_velocity(gb, &carried_cg_B),
             hosel_W: k.point_position(hb, &h.points.hosel),
             club_angular_velocity_W: k.body_angular_velocity(gb),
             lowest_sole_W: self
@@ -571,6 +583,10 @@ pub struct ClubKinematics {
     pub head_cg_W: Vector3<f64>,
     /// Head CG velocity [m/s].
     pub head_cg_velocity_W: Vector3<f64>,
+    /// Velocity of the point where the head CG would be on the undeflected club carried by
+    /// the grip [m/s] (= `head_cg_velocity_W` for the rigid club): the swing arc without the
+    /// shaft's vibration.
+    pub carried_head_cg_velocity_W: Vector3<f64>,
     /// Hosel point [m].
     pub hosel_W: Vector3<f64>,
     /// Angular velocity of the grip body [rad/s].

@@ -55,6 +55,112 @@ pub trait FlexibleBody: Send + Sync {
     fn generalized_forces(&self, eta: &[f64], eta_dot: &[f64], out: &mut [f64]);
     /// Elastic strain energy [J] (`eta^T K eta / 2` for a linear body).
     fn strain_energy(&self, eta: &[f64]) -> f64;
+    /// Optional closed-form kinematics of every pose at `(eta, eta')`, into `out` (see
+    /// [`PoseKinematics`] for what each field holds). Returns false (the default) if the body
+    /// does not provide them: the engine then differentiates [`poses`](Self::poses) in dual
+    /// numbers ([`PoseKinematics::differentiate`]), `n_e + 1` passes over the poses. A body
+    /// that overrides this must agree with that path (test it against
+    /// [`PoseKinematics::differentiate`]).
+    fn kinematics(&self, _eta: &[f64], _eta_dot: &[f64], _out: &mut PoseKinematics) -> bool {
+        false
+    }
+}
+
+/// First- and second-order kinematics of a flexible body's poses (mass elements, then
+/// attachments) relative to its floating frame `F`, all in `F` coordinates. For pose `k` and
+/// elastic coordinate `j`:
+/// - `rotation[k]`, `position[k]`: the pose at `eta`;
+/// - `partial_angular[k n_e + j]`, `partial_linear[k n_e + j]`: `d omega_k / d eta'_j` and
+///   `d p_k / d eta_j` (the partial velocities, `p_k` the pose origin);
+/// - `angular_velocity[k]`, `linear_velocity[k]`: `omega_k` and `p_k'` at `eta'`;
+/// - `angular_bias[k]`, `linear_bias[k]`: the angular and linear accelerations of the pose
+///   relative to `F` at `eta'' = 0` (the velocity-product terms).
+#[derive(Clone, Debug)]
+pub struct PoseKinematics {
+    /// Number of elastic coordinates.
+    pub n_e: usize,
+    /// Pose rotations.
+    pub rotation: Vec<Matrix3<f64>>,
+    /// Pose origins.
+    pub position: Vec<Vector3<f64>>,
+    /// Partial angular velocities, row-major by pose.
+    pub partial_angular: Vec<Vector3<f64>>,
+    /// Partial linear velocities of the origins, row-major by pose.
+    pub partial_linear: Vec<Vector3<f64>>,
+    /// Angular velocities.
+    pub angular_velocity: Vec<Vector3<f64>>,
+    /// Origin velocities.
+    pub linear_velocity: Vec<Vector3<f64>>,
+    /// Velocity-product angular accelerations.
+    pub angular_bias: Vec<Vector3<f64>>,
+    /// Velocity-product origin accelerations.
+    pub linear_bias: Vec<Vector3<f64>>,
+    eta: Vec<Dual2>,
+    poses: Vec<DualPose>,
+}
+
+impl PoseKinematics {
+    /// Storage for `body`'s poses.
+    pub fn new(body: &dyn FlexibleBody) -> Self {
+        let n_e = body.coordinate_count();
+        let np = body.mass_elements().len() + body.attachment_count();
+        let z = Vector3::zeros();
+        Self {
+            n_e,
+            rotation: vec![Matrix3::identity(); np],
+            position: vec![z; np],
+            partial_angular: vec![z; np * n_e],
+            partial_linear: vec![z; np * n_e],
+            angular_velocity: vec![z; np],
+            linear_velocity: vec![z; np],
+            angular_bias: vec![z; np],
+            linear_bias: vec![z; np],
+            eta: vec![Dual2::default(); n_e],
+            poses: vec![DualPose::default(); np],
+        }
+    }
+
+    /// Number of poses.
+    pub fn pose_count(&self) -> usize {
+        self.position.len()
+    }
+
+    /// The generic path: every field by forward-mode differentiation of `body.poses` in dual
+    /// numbers (exact to rounding).
+    pub fn differentiate(&mut self, body: &dyn FlexibleBody, eta: &[f64], eta_dot: &[f64]) {
+        let n_e = self.n_e;
+        let np = self.pose_count();
+        for j in 0..n_e {
+            for (i, d) in self.eta.iter_mut().enumerate() {
+                *d = Dual2::variable(eta[i], if i == j { 1.0 } else { 0.0 });
+            }
+            body.poses(&self.eta, &mut self.poses);
+            for k in 0..np {
+                if j == 0 {
+                    let (r, p) = pose_parts(&self.poses[k], 0);
+                    self.rotation[k] = r;
+                    self.position[k] = p;
+                }
+                let (dr, dp) = pose_parts(&self.poses[k], 1);
+                self.partial_angular[k * n_e + j] =
+                    axial_skew(&(dr * self.rotation[k].transpose()));
+                self.partial_linear[k * n_e + j] = dp;
+            }
+        }
+        for (i, d) in self.eta.iter_mut().enumerate() {
+            *d = Dual2::variable(eta[i], eta_dot[i]);
+        }
+        body.poses(&self.eta, &mut self.poses);
+        for k in 0..np {
+            let (dr, dp) = pose_parts(&self.poses[k], 1);
+            let (ddr, ddp) = pose_parts(&self.poses[k], 2);
+            let rt = self.rotation[k].transpose();
+            self.angular_velocity[k] = axial_skew(&(dr * rt));
+            self.linear_velocity[k] = dp;
+            self.angular_bias[k] = axial_skew(&(ddr * rt));
+            self.linear_bias[k] = ddp;
+        }
+    }
 }
 
 /// Declares that a body of a [`MultibodyDescription`](super::MultibodyDescription) is
@@ -105,8 +211,7 @@ pub struct FlexibleTerms {
     pub(crate) n_e: usize,
     pub(crate) n_el: usize,
     pub(crate) n_att: usize,
-    eta: Vec<Dual2>,
-    poses: Vec<DualPose>,
+    kin: PoseKinematics,
     rot: Vec<Matrix3<f64>>,
     pos: Vec<Vector3<f64>>,
     /// Partial velocities, `(n_el + n_att) x n_e`, row-major by pose.
@@ -178,8 +283,7 @@ impl FlexibleTerms {
             n_e,
             n_el,
             n_att,
-            eta: vec![Dual2::default(); n_e],
-            poses: vec![DualPose::default(); np],
+            kin: PoseKinematics::new(body),
             rot: vec![Matrix3::identity(); np],
             pos: vec![Vector3::zeros(); np],
             phi: vec![Motion::zero(); np * n_e],
@@ -215,12 +319,12 @@ impl FlexibleTerms {
 
     /// Pose values only (for setup code): fills `attachment_transform` at `eta`.
     pub(crate) fn attachment_poses(&mut self, body: &dyn FlexibleBody, eta: &[f64]) {
-        for (d, &e) in self.eta.iter_mut().zip(eta) {
+        for (d, &e) in self.kin.eta.iter_mut().zip(eta) {
             *d = Dual2::constant(e);
         }
-        body.poses(&self.eta, &mut self.poses);
+        body.poses(&self.kin.eta, &mut self.kin.poses);
         for a in 0..self.n_att {
-            let (r, p) = pose_parts(&self.poses[self.n_el + a], 0);
+            let (r, p) = pose_parts(&self.kin.poses[self.n_el + a], 0);
             self.attachment_transform[a] = Transform::from_pose(&r, &p);
         }
     }
@@ -235,37 +339,23 @@ impl FlexibleTerms {
     ) {
         let (n_e, n_el) = (self.n_e, self.n_el);
         let np = n_el + self.n_att;
-        // Partial velocities: one pass per coordinate, seeded with e_j.
-        for j in 0..n_e {
-            for (i, d) in self.eta.iter_mut().enumerate() {
-                *d = Dual2::variable(eta[i], if i == j { 1.0 } else { 0.0 });
-            }
-            body.poses(&self.eta, &mut self.poses);
-            for k in 0..np {
-                if j == 0 {
-                    let (r, p) = pose_parts(&self.poses[k], 0);
-                    self.rot[k] = r;
-                    self.pos[k] = p;
-                }
-                let (dr, dp) = pose_parts(&self.poses[k], 1);
-                let w = axial_skew(&(dr * self.rot[k].transpose()));
-                self.phi[k * n_e + j] = Motion::new(w, dp - w.cross(&self.pos[k]));
-            }
+        if !body.kinematics(eta, eta_dot, &mut self.kin) {
+            self.kin.differentiate(body, eta, eta_dot);
         }
-        // Velocities and velocity-product accelerations: one pass seeded with eta'.
-        for (i, d) in self.eta.iter_mut().enumerate() {
-            *d = Dual2::variable(eta[i], eta_dot[i]);
-        }
-        body.poses(&self.eta, &mut self.poses);
+        let kin = &self.kin;
         for k in 0..np {
-            let (dr, dp) = pose_parts(&self.poses[k], 1);
-            let (ddr, ddp) = pose_parts(&self.poses[k], 2);
-            let rt = self.rot[k].transpose();
-            let p = self.pos[k];
-            let w = axial_skew(&(dr * rt));
-            let wd = axial_skew(&(ddr * rt));
+            let p = kin.position[k];
+            self.rot[k] = kin.rotation[k];
+            self.pos[k] = p;
+            for j in 0..n_e {
+                let w = kin.partial_angular[k * n_e + j];
+                self.phi[k * n_e + j] =
+                    Motion::new(w, kin.partial_linear[k * n_e + j] - w.cross(&p));
+            }
+            let (w, dp) = (kin.angular_velocity[k], kin.linear_velocity[k]);
+            let wd = kin.angular_bias[k];
             self.vel_rel[k] = Motion::new(w, dp - w.cross(&p));
-            self.phidot[k] = Motion::new(wd, ddp - wd.cross(&p) - w.cross(&dp));
+            self.phidot[k] = Motion::new(wd, kin.linear_bias[k] - wd.cross(&p) - w.cross(&dp));
         }
         // Element sums.
         self.inertia = Inertia::zero();

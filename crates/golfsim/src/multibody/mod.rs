@@ -40,7 +40,9 @@ pub use dual::{Dual2, DualPose};
 pub use dynamics::{
     ConstraintResidual, Energy, Inputs, Kinematics, ProjectionReport, Scratch, State,
 };
-pub use flexible::{FlexibleBody, FlexibleBodySpec, FlexibleInfo, FlexibleTerms, MassElement};
+pub use flexible::{
+    FlexibleBody, FlexibleBodySpec, FlexibleInfo, FlexibleTerms, MassElement, PoseKinematics,
+};
 pub use forces::{
     ForceContext, ForceElement, ForceOutput, JointSpringDamper, JointTorque, JointTorqueLaw,
     LinearSpringDamper, PointForce, PointForceLaw, PointPair, RotationalSpringDamper,

@@ -37,6 +37,37 @@ pub enum Method {
     Sdirk4,
 }
 
+/// Above this rate `|lambda|` [1/s] of its fastest mode a swing is integrated implicitly
+/// (`auto`): the explicit method's stability limit `|h lambda| < 3.3` would then hold its step
+/// under about 1.6 ms, the step the rigid golfer's swing needs for its accuracy.
+pub const STIFF_RATE_PER_S: f64 = 2000.0;
+
+/// An integrator choice that can depend on how stiff the system is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodChoice {
+    /// Dormand-Prince 5(4) unless the shaft is stiff (rate above [`STIFF_RATE_PER_S`]), then
+    /// SDIRK4.
+    #[default]
+    Auto,
+    /// Always the explicit Dormand-Prince 5(4).
+    DormandPrince45,
+    /// Always the implicit SDIRK4.
+    Sdirk4,
+}
+
+impl MethodChoice {
+    /// The method for a shaft whose stiffest elastic rate is `rate_per_s`.
+    pub fn resolve(self, rate_per_s: f64) -> Method {
+        match self {
+            MethodChoice::DormandPrince45 => Method::DormandPrince45,
+            MethodChoice::Sdirk4 => Method::Sdirk4,
+            MethodChoice::Auto if rate_per_s > STIFF_RATE_PER_S => Method::Sdirk4,
+            MethodChoice::Auto => Method::DormandPrince45,
+        }
+    }
+}
+
 /// Which zero crossings of an event function count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EventDirection {

@@ -22,7 +22,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::ritz::{Direction, RitzBeam, SectionDeflection};
 use super::{quadrature, MAX_COORDINATES_PER_DIRECTION as MAXN};
-use crate::multibody::{Dual2, DualPose, FlexibleBody, MassElement};
+use crate::multibody::{Dual2, DualPose, FlexibleBody, MassElement, PoseKinematics};
 
 /// Index of the hosel-entry attachment frame.
 pub const HOSEL_ATTACHMENT: usize = 0;
@@ -162,6 +162,107 @@ impl RitzFlexibleBody {
         self.beam.tip(eta)
     }
 
+    /// The closed-form kinematics of a beam section (pose `k` of `out`): the same pose as
+    /// [`section_pose`](Self::section_pose), `R = R_e3(a) R_e2(b) R_e1(c)` with `a = v'`,
+    /// `b = -w'`, `c = phi` linear in `eta`, so `omega = a' e3 + b' A2 + c' A3` with
+    /// `A2 = R_e3(a) e2`, `A3 = R_e3(a) R_e2(b) e1`, and the origin
+    /// `(s + u - s_f, v, w)` with the quadratic foreshortening `s_f = eta^T H eta / 2`.
+    fn section_kinematics(
+        &self,
+        p: &PointShapes,
+        eta: &[f64],
+        eta_dot: &[f64],
+        k: usize,
+        out: &mut PoseKinematics,
+    ) {
+        let [oa, ov, ow, ot] = self.offsets;
+        let [na, nv, nw, nt] = self.counts;
+        let n = self.n;
+        let (mut u, mut v, mut w, mut a, mut b, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut ud, mut vd, mut wd, mut ad, mut bd, mut cd) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for i in 0..na {
+            u += eta[oa + i] * p.axial[i];
+            ud += eta_dot[oa + i] * p.axial[i];
+        }
+        for i in 0..nv {
+            v += eta[ov + i] * p.bend[i];
+            vd += eta_dot[ov + i] * p.bend[i];
+            a += eta[ov + i] * p.bend_slope[i];
+            ad += eta_dot[ov + i] * p.bend_slope[i];
+        }
+        for i in 0..nw {
+            w += eta[ow + i] * p.bend[i];
+            wd += eta_dot[ow + i] * p.bend[i];
+            b -= eta[ow + i] * p.bend_slope[i];
+            bd -= eta_dot[ow + i] * p.bend_slope[i];
+        }
+        for i in 0..nt {
+            c += eta[ot + i] * p.torsion[i];
+            cd += eta_dot[ot + i] * p.torsion[i];
+        }
+        let (sa, ca) = a.sin_cos();
+        let (sb, cb) = b.sin_cos();
+        let (sc, cc) = c.sin_cos();
+        let rz = Matrix3::new(ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0);
+        let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cc, -sc, 0.0, sc, cc);
+        out.rotation[k] = rz * ry * rx;
+        let a1 = Vector3::new(0.0, 0.0, 1.0);
+        let a2 = Vector3::new(-sa, ca, 0.0);
+        let a3 = Vector3::new(ca * cb, sa * cb, -sb);
+        // Foreshortening s_f, its gradient per bending block, and eta'^T H eta'.
+        let (mut fore, mut fore_dd) = (0.0, 0.0);
+        let mut grad = [[0.0; MAXN]; 2];
+        if self.foreshortening {
+            for (blk, (o, nd)) in [(ov, nv), (ow, nw)].into_iter().enumerate() {
+                for i in 0..nd {
+                    let (mut row, mut row_d) = (0.0, 0.0);
+                    for l in 0..nd {
+                        row += p.fore[i][l] * eta[o + l];
+                        row_d += p.fore[i][l] * eta_dot[o + l];
+                    }
+                    grad[blk][i] = row;
+                    fore += 0.5 * eta[o + i] * row;
+                    fore_dd += eta_dot[o + i] * row_d;
+                }
+            }
+        }
+        out.position[k] = Vector3::new(p.s_m + u - fore, v, w);
+        let base = k * n;
+        for j in 0..n {
+            out.partial_angular[base + j] = Vector3::zeros();
+            out.partial_linear[base + j] = Vector3::zeros();
+        }
+        for i in 0..na {
+            out.partial_linear[base + oa + i] = Vector3::new(p.axial[i], 0.0, 0.0);
+        }
+        let [grad_v, grad_w] = &grad;
+        for (i, g) in grad_v[..nv].iter().enumerate() {
+            out.partial_angular[base + ov + i] = a1 * p.bend_slope[i];
+            out.partial_linear[base + ov + i] = Vector3::new(-g, p.bend[i], 0.0);
+        }
+        for (i, g) in grad_w[..nw].iter().enumerate() {
+            out.partial_angular[base + ow + i] = a2 * (-p.bend_slope[i]);
+            out.partial_linear[base + ow + i] = Vector3::new(-g, 0.0, p.bend[i]);
+        }
+        for i in 0..nt {
+            out.partial_angular[base + ot + i] = a3 * p.torsion[i];
+        }
+        let fore_d: f64 = grad[0][..nv]
+            .iter()
+            .zip(&eta_dot[ov..ov + nv])
+            .chain(grad[1][..nw].iter().zip(&eta_dot[ow..ow + nw]))
+            .map(|(g, e)| g * e)
+            .sum();
+        out.angular_velocity[k] = a1 * ad + a2 * bd + a3 * cd;
+        out.linear_velocity[k] = Vector3::new(ud - fore_d, vd, wd);
+        let a2_dot = Vector3::new(-ca, -sa, 0.0) * ad;
+        let a3_dot =
+            Vector3::new(-sa * cb, ca * cb, 0.0) * ad + Vector3::new(-ca * sb, -sa * sb, -cb) * bd;
+        out.angular_bias[k] = a2_dot * bd + a3_dot * cd;
+        out.linear_bias[k] = Vector3::new(-fore_dd, 0.0, 0.0);
+    }
+
     /// The pose of a beam section in `F` from its precomputed shapes.
     fn section_pose(&self, p: &PointShapes, eta: &[Dual2]) -> DualPose {
         let [oa, ov, ow, ot] = self.offsets;
@@ -245,6 +346,48 @@ impl FlexibleBody for RitzFlexibleBody {
             }
         }
         0.5 * e
+    }
+    fn kinematics(&self, eta: &[f64], eta_dot: &[f64], out: &mut PoseKinematics) -> bool {
+        let nq = self.points.len() - 1;
+        for k in 0..nq {
+            self.section_kinematics(&self.points[k], eta, eta_dot, k, out);
+        }
+        // The tip section (the hosel-entry attachment, pose nq + 2) first; the hosel stub
+        // (pose nq + 1) rides on it at `hosel_stub_offset e1`.
+        let tip = nq + 2;
+        self.section_kinematics(&self.points[nq], eta, eta_dot, tip, out);
+        let n = self.n;
+        let butt = nq;
+        out.rotation[butt] = Matrix3::identity();
+        out.position[butt] = Vector3::new(self.butt_stub_s_m, 0.0, 0.0);
+        for j in 0..n {
+            out.partial_angular[butt * n + j] = Vector3::zeros();
+            out.partial_linear[butt * n + j] = Vector3::zeros();
+        }
+        for f in [
+            &mut out.angular_velocity,
+            &mut out.linear_velocity,
+            &mut out.angular_bias,
+            &mut out.linear_bias,
+        ] {
+            f[butt] = Vector3::zeros();
+        }
+        let stub = nq + 1;
+        let r = out.rotation[tip];
+        let arm = r.column(0) * self.hosel_stub_offset_m;
+        out.rotation[stub] = r;
+        out.position[stub] = out.position[tip] + arm;
+        for j in 0..n {
+            let w = out.partial_angular[tip * n + j];
+            out.partial_angular[stub * n + j] = w;
+            out.partial_linear[stub * n + j] = out.partial_linear[tip * n + j] + w.cross(&arm);
+        }
+        let (w, a) = (out.angular_velocity[tip], out.angular_bias[tip]);
+        out.angular_velocity[stub] = w;
+        out.linear_velocity[stub] = out.linear_velocity[tip] + w.cross(&arm);
+        out.angular_bias[stub] = a;
+        out.linear_bias[stub] = out.linear_bias[tip] + a.cross(&arm) + w.cross(&w.cross(&arm));
+        true
     }
 }
 

@@ -34,7 +34,9 @@ use crate::multibody::{
     Inputs, JointKind, Multibody, MultibodyError, MultibodySystem, PoseSample, PoseSpline,
     PoseTrajectory, PrescribedMotion, Scratch, State,
 };
-use crate::ode::{integrate, Method, OdeSystem, Record, Solution, SolverError, SolverOptions};
+use crate::ode::{
+    integrate, MethodChoice, OdeSystem, Record, Solution, SolverError, SolverOptions,
+};
 
 /// Options of a grip-driven run.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,9 +45,11 @@ pub struct GripDrivenOptions {
     pub rtol: f64,
     /// Absolute tolerance (elastic coordinates in m and rad, their rates). Default 1e-8.
     pub atol: f64,
-    /// Integration method. Default SDIRK4: the stiffness-proportional damping makes the
+    /// Integration method. Default `auto`: SDIRK4 when the shaft has a stiff mode
+    /// ([`ClubAssembly::stiffest_elastic_rate_per_s`] above [`crate::ode::STIFF_RATE_PER_S`]:
+    /// `u0222` and up, the chain), else Dormand-Prince 5(4). The stiffness-proportional damping makes the
     /// higher shaft modes overdamped and stiff (docs/shaft.md).
-    pub method: Method,
+    pub method: MethodChoice,
     /// Spacing of the recorded history [s]. Default 1e-3.
     pub sample_dt_s: f64,
     /// When the delivery is taken.
@@ -59,7 +63,7 @@ impl Default for GripDrivenOptions {
         Self {
             rtol: 1e-6,
             atol: 1e-8,
-            method: Method::Sdirk4,
+            method: MethodChoice::Auto,
             sample_dt_s: 1e-3,
             delivery_at: DeliveryAt::LowestPoint,
             gravity_mps2: [0.0, 0.0, -9.81],
@@ -513,7 +517,9 @@ impl GripDrivenClub {
         let solver = SolverOptions {
             rtol: options.rtol,
             atol: options.atol,
-            method: options.method,
+            method: options
+                .method
+                .resolve(self.assembly.stiffest_elastic_rate_per_s()),
             record: Record::Dense,
             ..Default::default()
         };
