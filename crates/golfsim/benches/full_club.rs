@@ -7,7 +7,8 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use golfsim::ball::BallParams;
 use golfsim::club::ClubParams;
 use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
-use golfsim::impact::{Delivery, ImpactParams, ImpactRecording};
+use golfsim::impact::{Delivery, ImpactParams, ImpactRecording, ImpactSolverParams};
+use golfsim::ode::Method;
 use golfsim::shaft::RitzCounts;
 
 fn model(shaft: FullClubShaft, counts: RitzCounts) -> FullClubImpact {
@@ -52,6 +53,24 @@ fn full_club(c: &mut Criterion) {
             })
         });
     }
+    // The rigid shaft with the Rosenbrock-W method and the contact's structured solver, at
+    // its operating point on the free-body impact (docs/integrators.md).
+    let mut m = model(FullClubShaft::Rigid, RitzCounts::DEFAULT);
+    m = m.with_solver(ImpactSolverParams {
+        rtol: 1e-5,
+        atol: 1e-5,
+        method: Method::Ros34pw2,
+        ..ImpactSolverParams::default()
+    });
+    group.bench_function("rigid_shaft_ros34pw2_rtol_1e-5_atol_1e-5", |b| {
+        b.iter(|| {
+            m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
+                .unwrap()
+                .attached
+                .outcome
+                .launch
+        })
+    });
     group.finish();
 }
 

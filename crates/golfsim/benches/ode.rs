@@ -1,7 +1,8 @@
-//! Explicit Dormand-Prince 5(4) against implicit SDIRK4 (`Method`) on the free-body impact
+//! Explicit Dormand-Prince 5(4) against implicit SDIRK4 and the Rosenbrock-W ROS34PW2
+//! (`Method`) on the free-body impact
 //! at the default tolerance (rtol 1e-7) and at looser ones (the implicit method is more
-//! accurate per tolerance, see docs/integrators.md), and the implicit method on Robertson's
-//! stiff kinetics to t = 40.
+//! accurate per tolerance, see docs/integrators.md), and the stiff methods on Robertson's
+//! kinetics to t = 40.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use golfsim::ball::BallParams;
@@ -54,6 +55,28 @@ fn impact(c: &mut Criterion) {
             });
         }
     }
+    // The Rosenbrock-W method with the impact's structured (rank-3 contact) solver, at the
+    // tolerances where it meets the convergence criterion (docs/integrators.md).
+    for (rtol, atol) in [(1e-5, 1e-5), (2e-5, 2e-5)] {
+        let m = model(Method::Ros34pw2, rtol).with_solver(ImpactSolverParams {
+            rtol,
+            atol,
+            method: Method::Ros34pw2,
+            ..ImpactSolverParams::default()
+        });
+        let stats = m
+            .simulate(&d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap()
+            .stats;
+        println!("ros34pw2 rtol {rtol:e} atol {atol:e}: {stats:?}");
+        group.bench_function(format!("ros34pw2_rtol_{rtol:e}_atol_{atol:e}"), |b| {
+            b.iter(|| {
+                m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
+                    .unwrap()
+                    .launch
+            })
+        });
+    }
     group.finish();
 }
 
@@ -94,5 +117,27 @@ fn robertson(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, impact, robertson);
+fn robertson_ros34pw2(c: &mut Criterion) {
+    let options = SolverOptions {
+        rtol: 1e-6,
+        atol: 1e-12,
+        method: Method::Ros34pw2,
+        ..Default::default()
+    };
+    c.bench_function("ode/robertson_to_40_ros34pw2_rtol_1e-6", |b| {
+        b.iter(|| {
+            integrate(
+                &mut Robertson,
+                0.0,
+                black_box(&[1.0, 0.0, 0.0]),
+                40.0,
+                &options,
+            )
+            .unwrap()
+            .y[0]
+        })
+    });
+}
+
+criterion_group!(benches, impact, robertson, robertson_ros34pw2);
 criterion_main!(benches);

@@ -2,7 +2,7 @@
 //! impacts (default 100, the default solver tolerances) and prints the time per impact, the
 //! integrator's work and the launch; with `HIST=1` also every accepted step (time, step, normal
 //! force, the slip speed recovered from the friction law). Instruction counts that hold under
-//! load: `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
+//! load (`METHOD=ros34pw2` picks another method): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
@@ -29,9 +29,17 @@ fn main() {
         9.81,
     )
     .unwrap();
+    // METHOD=dormand_prince45|sdirk4|ros34pw2 overrides the default method.
+    let method = match std::env::var("METHOD").as_deref() {
+        Ok("dormand_prince45") => golfsim::ode::Method::DormandPrince45,
+        Ok("sdirk4") => golfsim::ode::Method::Sdirk4,
+        Ok("ros34pw2") => golfsim::ode::Method::Ros34pw2,
+        _ => defaults.method,
+    };
     let m = m.with_solver(ImpactSolverParams {
         rtol,
         atol,
+        method,
         ..defaults
     });
     let d = Delivery::default();

@@ -108,3 +108,88 @@ fn sdirk4_impact_converges_under_tolerance_halving_within_0_01_kmh_and_1_rpm() {
          (criterion 0.01 km/h, 1 rpm)"
     );
 }
+
+/// The operating point of the Rosenbrock-W method on the impact (rtol, atol): the loosest
+/// measured where it meets the criterion with margin (docs/integrators.md). Its order 3 needs
+/// an absolute tolerance looser than DP45's `rtol / 100` (the cover's spin starts at zero and
+/// grows like t^3, which the order-2 error estimate resolves only with sub-microsecond steps
+/// at atol 1e-7).
+const ROS_RTOL: f64 = 1e-5;
+const ROS_ATOL: f64 = 1e-5;
+
+#[test]
+fn ros34pw2_launch_matches_the_dormand_prince_reference_within_0_01_kmh_and_1_rpm() {
+    let deliveries = [
+        ("default", Delivery::default()),
+        (
+            "toe 15 mm, 50 m/s",
+            Delivery {
+                club_speed_mps: 50.0,
+                impact_heel_toe_mm: 15.0,
+                ..Delivery::default()
+            },
+        ),
+        (
+            "high 10 mm, heel 10 mm, 40 m/s",
+            Delivery {
+                club_speed_mps: 40.0,
+                impact_heel_toe_mm: -10.0,
+                impact_vertical_mm: 10.0,
+                ..Delivery::default()
+            },
+        ),
+    ];
+    let reference = model(Method::DormandPrince45, 1e-10, 1e-12);
+    let w = model(Method::Ros34pw2, ROS_RTOL, ROS_ATOL);
+    for (name, d) in deliveries {
+        let r = reference
+            .simulate(&d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap();
+        let o = w.simulate(&d, "d", ImpactRecording::OutcomesOnly).unwrap();
+        let (ds, dw) = differences(&o.launch, &r.launch);
+        let dt = (o.contact_time_s - r.contact_time_s).abs();
+        let df = (o.peak_normal_force_n - r.peak_normal_force_n).abs();
+        println!(
+            "{name}: ROS34PW2 rtol {ROS_RTOL:e} atol {ROS_ATOL:e} {:?}: - DP45 ref {ds:.2e} km/h \
+             {dw:.2e} rpm, contact {dt:.2e} s, peak {df:.2e} N",
+            o.stats
+        );
+        assert!(
+            ds < 0.01 && dw < 1.0,
+            "{name}: ROS34PW2 differs from the DP45 reference at rtol 1e-10 by {ds:e} km/h and \
+             {dw:e} rpm (criterion 0.01 km/h, 1 rpm)"
+        );
+        assert_eq!(
+            o.stats.lu_factorisations, 0,
+            "the structured solver needs no LU"
+        );
+    }
+}
+
+#[test]
+fn ros34pw2_impact_converges_under_tolerance_halving_within_0_01_kmh_and_1_rpm() {
+    for d in [
+        Delivery::default(),
+        Delivery {
+            impact_heel_toe_mm: -20.0,
+            ..Delivery::default()
+        },
+    ] {
+        let a = model(Method::Ros34pw2, ROS_RTOL, ROS_ATOL)
+            .simulate(&d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap();
+        let b = model(Method::Ros34pw2, 0.5 * ROS_RTOL, 0.5 * ROS_ATOL)
+            .simulate(&d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap();
+        let (ds, dw) = differences(&a.launch, &b.launch);
+        println!(
+            "ROS34PW2 halving (toe {} mm): {ds:e} km/h {dw:e} rpm; {:?} / {:?}",
+            d.impact_heel_toe_mm, a.stats, b.stats
+        );
+        assert!(
+            ds < 0.01 && dw < 1.0,
+            "halving the ROS34PW2 tolerance moves the launch by {ds:e} km/h and {dw:e} rpm \
+             (criterion 0.01 km/h, 1 rpm)"
+        );
+    }
+}

@@ -21,9 +21,10 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use serde::Serialize;
 
+use super::contact::contact_force_velocity_jacobian;
 use super::freebody::{
     ball_state, head_state, CoverCoreSpring, EnergyBalance, FaceBallContact, ImpactBodies,
     ImpactError, ImpactOutcome, ImpactRecording, ImpactSample, ImpactSolverParams,
@@ -663,6 +664,43 @@ struct ImpactSystem<'m> {
     rhs_y: Vec<f64>,
     rhs_valid: bool,
     peak: PeakTracker,
+    w: WSolver,
+}
+
+/// The structured solver of `(I - h gamma J) x = b` for the Rosenbrock-W method. `J` holds
+/// only the stiff part of the impact: the contact force's dependence on the relative
+/// velocity of the cover's contact point, `dvdot/dv = M^-1 G^T D G` (`G`: the 3 x nv Jacobian
+/// of that relative velocity, `D = dF/dv` of [`contact_force_velocity_jacobian`]); every other
+/// block is zero (allowed by a W-method). Its inverse is a rank-3 update of the identity
+/// (Sherman-Morrison-Woodbury): `x_v = b_v + h gamma U (I - h gamma D A)^-1 D G b_v` with
+/// `U = M^-1 G^T` and `A = G U` (the contact's inverse effective mass), so a step needs
+/// three solves with the factorised mass matrix and 3 x 3 algebra, no n x n matrix.
+struct WSolver {
+    active: bool,
+    /// `G`, row-major (3 x nv).
+    g: Vec<f64>,
+    /// `U = M^-1 G^T`, column-major (nv x 3).
+    u: Vec<f64>,
+    d: Matrix3<f64>,
+    da: Matrix3<f64>,
+    jac_a: DMatrix<f64>,
+    jac_b: DMatrix<f64>,
+    dydt: Vec<f64>,
+}
+
+impl WSolver {
+    fn new(nv: usize, n: usize) -> Self {
+        Self {
+            active: false,
+            g: vec![0.0; 3 * nv],
+            u: vec![0.0; 3 * nv],
+            d: Matrix3::zeros(),
+            da: Matrix3::zeros(),
+            jac_a: DMatrix::zeros(6, nv),
+            jac_b: DMatrix::zeros(6, nv),
+            dydt: vec![0.0; n],
+        }
+    }
 }
 
 impl<'m> ImpactSystem<'m> {
@@ -682,6 +720,7 @@ impl<'m> ImpactSystem<'m> {
             rhs_y: vec![0.0; mb.nq() + mb.nv()],
             rhs_valid: false,
             peak: PeakTracker::default(),
+            w: WSolver::new(mb.nv(), mb.nq() + mb.nv() + QUADRATURES),
         }
     }
 
@@ -757,6 +796,83 @@ impl OdeSystem for ImpactSystem<'_> {
         dydt[n + 1] = f;
         dydt[n + 2] = c;
         dydt[n + 3] = fn_;
+    }
+
+    fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {
+        let n = self.n;
+        if !(self.rhs_valid && t == self.rhs_t && y[..n] == self.rhs_y[..]) {
+            let mut dydt = std::mem::take(&mut self.w.dydt);
+            self.rhs(t, y, &mut dydt);
+            self.w.dydt = dydt;
+        }
+        self.w.active = false;
+        if !self.rhs_valid {
+            return true;
+        }
+        let impact = self.impact;
+        let mb = &impact.multibody;
+        let nv = mb.nv();
+        let scratch = self.inner.scratch();
+        let k = &scratch.kinematics;
+        let Some(e) = impact.element.evaluate(k) else {
+            return true;
+        };
+        let ck = &e.kinematics;
+        let w = &mut self.w;
+        w.d = contact_force_velocity_jacobian(
+            &impact.contact,
+            ck.geometry.volume_m3,
+            ck.normal_velocity_mps,
+            &ck.tangential_velocity_W,
+            &ck.geometry.normal_W,
+        );
+        let p_W = ck.geometry.point_W;
+        let zero = Vector3::zeros();
+        let in_body = |b: usize| {
+            k.body_rotation(Some(b)).transpose() * (p_W - k.point_position(Some(b), &zero))
+        };
+        let bodies = &impact.element.bodies;
+        mb.point_jacobian(scratch, bodies.cover, &in_body(bodies.cover), &mut w.jac_a);
+        mb.point_jacobian(scratch, bodies.head, &in_body(bodies.head), &mut w.jac_b);
+        for r in 0..3 {
+            for c in 0..nv {
+                let g = w.jac_a[(r + 3, c)] - w.jac_b[(r + 3, c)];
+                w.g[r * nv + c] = g;
+                w.u[r * nv + c] = g;
+            }
+            mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
+        }
+        let mut a = Matrix3::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                a[(i, j)] = (0..nv).map(|c| w.g[i * nv + c] * w.u[j * nv + c]).sum();
+            }
+        }
+        w.da = w.d * a;
+        w.active = true;
+        true
+    }
+
+    fn solve_w(&mut self, h_gamma: f64, b: &mut [f64]) {
+        let w = &self.w;
+        if !w.active {
+            return;
+        }
+        let mb = &self.impact.multibody;
+        let (nq, nv) = (mb.nq(), mb.nv());
+        let bv = &mut b[nq..nq + nv];
+        let mut gb = Vector3::zeros();
+        for r in 0..3 {
+            gb[r] = (0..nv).map(|c| w.g[r * nv + c] * bv[c]).sum();
+        }
+        let m = Matrix3::identity() - h_gamma * w.da;
+        let Some(inv) = m.try_inverse() else {
+            return;
+        };
+        let z = h_gamma * (inv * (w.d * gb));
+        for (c, x) in bv.iter_mut().enumerate() {
+            *x += w.u[c] * z[0] + w.u[nv + c] * z[1] + w.u[2 * nv + c] * z[2];
+        }
     }
 
     fn event_count(&self) -> usize {

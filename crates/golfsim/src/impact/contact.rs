@@ -11,7 +11,7 @@
 //! relative to the face, both at the contact point. The head receives the opposite forces at
 //! the same point. Pure functions on fixed-size types; nothing allocates.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::geometry::{sphere_contact, SphereContact};
 use super::{BallState, ContactModel, HeadState};
@@ -104,6 +104,50 @@ pub fn contact_force(
         normal_W: f_n * normal_W,
         friction_W: (-model.mu * f_n * shape) * tangential_velocity_W,
     }
+}
+
+/// `d(phi(s) v_t)/d v_t = phi I + (phi'(s) / s) v_t v_t^T` needs `phi'(s) / s` for
+/// `phi(s) = tanh(4 s / v_tr) / s`; smooth through `s = 0` (`-(2/3) (4 / v_tr)^3`).
+fn friction_shape_slope_over_s(slip_speed_mps: f64, v_tr: f64) -> f64 {
+    let k = 4.0 / v_tr;
+    let x = k * slip_speed_mps;
+    if x < 1e-2 {
+        // (x sech^2 x - tanh x) / s^3 = k^3 (-2/3 + 8/15 x^2 + O(x^4)): error below 1e-8.
+        k * k * k * (-2.0 / 3.0 + 8.0 / 15.0 * x * x)
+    } else {
+        let t = x.tanh();
+        let sech2 = 1.0 - t * t;
+        let s = slip_speed_mps;
+        (x * sech2 - t) / (s * s * s)
+    }
+}
+
+/// `dF/dv`: the derivative of the total contact force on the ball ([`ContactForce::on_ball_W`])
+/// with respect to the relative velocity `v = v_n n + v_t` of the cover's contact point
+/// against the face, at a fixed geometry (volume, normal) [N s/m]. Zero where the normal
+/// force is clamped at zero. This is the stiff part of the impact's dynamics: the viscous
+/// regime of the `tanh` friction acting on the cover's small inertia (docs/impact.md).
+pub fn contact_force_velocity_jacobian(
+    model: &ContactModel,
+    volume_m3: f64,
+    normal_velocity_mps: f64,
+    tangential_velocity_W: &Vector3<f64>,
+    normal_W: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let f_n = normal_force(model, volume_m3, normal_velocity_mps);
+    if f_n <= 0.0 {
+        return Matrix3::zeros();
+    }
+    let n = normal_W;
+    let v_t = tangential_velocity_W;
+    let s = v_t.norm();
+    let phi = friction_shape(s, model.v_tr);
+    // dF_n/dv = k_v V a n^T.
+    let dfn = (model.k_v * volume_m3 * model.a) * n.transpose();
+    // F_f = -mu F_n phi(s) v_t with v_t = P v, P = I - n n^T (and v_t^T P = v_t^T).
+    let p = Matrix3::identity() - n * n.transpose();
+    let shape = phi * p + friction_shape_slope_over_s(s, model.v_tr) * (v_t * v_t.transpose());
+    n * dfn - model.mu * phi * v_t * dfn - (model.mu * f_n) * shape
 }
 
 /// The contact's loads on the bodies, world components.
@@ -411,5 +455,46 @@ mod tests {
         };
         let mo = cover_core_moment(&m, &ball);
         assert!((mo - Vector3::new(0.0, 50.0, 10.0) * 2.030e-3).norm() < 1e-15);
+    }
+
+    #[test]
+    fn contact_force_velocity_jacobian_matches_central_differences_to_1e_6() {
+        let m = model();
+        let n = Vector3::new(0.6, 0.0, 0.8);
+        let volume = 3e-7;
+        // Deep in the viscous regime, in the transition, and sliding; and zero slip.
+        for (v_n, v_t) in [
+            (-10.0, Vector3::new(0.8, 0.3, -0.6) * 1e-3),
+            (-3.0, Vector3::new(0.8, 0.3, -0.6) * 0.05),
+            (5.0, Vector3::new(0.0, 2.0, 0.0)),
+            (-1.0, Vector3::zeros()),
+        ] {
+            let v = v_n * n + v_t;
+            let jac = contact_force_velocity_jacobian(&m, volume, v_n, &v_t, &n);
+            let force = |v: Vector3<f64>| {
+                let vn = v.dot(&n);
+                contact_force(&m, volume, vn, &(v - vn * n), &n).on_ball_W()
+            };
+            let scale = jac.abs().max();
+            for c in 0..3 {
+                let mut dv = Vector3::zeros();
+                dv[c] = 1e-7 * (1.0 + v_t.norm());
+                let fd = (force(v + dv) - force(v - dv)) / (2.0 * dv[c]);
+                for r in 0..3 {
+                    let err = (fd[r] - jac[(r, c)]).abs();
+                    assert!(
+                        err < 1e-6 * scale,
+                        "v_n {v_n}, |v_t| {:.1e}: dF[{r}]/dv[{c}] {} vs difference {} \
+                         (bound 1e-6 of {scale:.3e})",
+                        v_t.norm(),
+                        jac[(r, c)],
+                        fd[r]
+                    );
+                }
+            }
+        }
+        // Clamped normal force: no force, no derivative.
+        let z = contact_force_velocity_jacobian(&m, volume, 200.0, &Vector3::zeros(), &n);
+        assert_eq!(z, Matrix3::zeros());
     }
 }

@@ -864,6 +864,13 @@ impl Multibody {
         });
     }
 
+    /// `x <- M^-1 x` with the mass matrix factorised by the last [`Self::forward_dynamics`]
+    /// on `scratch` (tree dynamics: loop constraints are not applied). For structured
+    /// Jacobians of implicit integrators (`impact::attached`).
+    pub fn solve_mass_matrix(&self, scratch: &Scratch, x: &mut [f64]) {
+        ltl_solve_in_place(&scratch.cholesky, &self.mass_tree.parent, x);
+    }
+
     /// `Y = M^-1 J^T`, `A = J Y`, its eigen-decomposition. Needs the factored mass matrix and
     /// constraint terms.
     fn constraint_matrices(&self, s: &mut Scratch) {

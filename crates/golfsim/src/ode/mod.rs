@@ -21,6 +21,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 mod lu;
+mod rosenbrock;
 mod sdirk;
 
 /// The integration method.
@@ -35,6 +36,12 @@ pub enum Method {
     /// estimate (Hairer & Wanner II, Table IV.6.5), simplified Newton with a reused Jacobian,
     /// cubic Hermite dense output. For stiff problems.
     Sdirk4,
+    /// Linearly implicit Rosenbrock-W method ROS34PW2 (Rang & Angermann 2005): four stages,
+    /// order 3 with an embedded order-2 estimate, L-stable, valid with any approximation of
+    /// the Jacobian (a W-method). No Newton iteration: one linear solve per stage, with the
+    /// system's own structured solver ([`OdeSystem::prepare_w`]) or a dense Jacobian and LU.
+    /// Cubic Hermite dense output.
+    Ros34pw2,
 }
 
 /// Which zero crossings of an event function count.
@@ -79,6 +86,18 @@ pub trait OdeSystem {
     fn jacobian(&mut self, _t: f64, _y: &[f64], _jac: &mut DMatrix<f64>) -> bool {
         false
     }
+    /// For the Rosenbrock-W method: prepares the system's own solver of
+    /// `(I - h_gamma J) x = b` for an approximation `J` of the Jacobian at `(t, y)` (any
+    /// approximation keeps the method's order; it must capture the stiff eigenvalues for
+    /// stability). Called at the start of each step, right after `rhs(t, y, ..)` at the same
+    /// arguments. Returns false (the default) if the system has no such solver: the method
+    /// then uses a dense Jacobian ([`Self::jacobian`] or forward differences) and an LU.
+    fn prepare_w(&mut self, _t: f64, _y: &[f64]) -> bool {
+        false
+    }
+    /// Solves `(I - h_gamma J) x = b` in place (`b` becomes `x`) with the `J` of the last
+    /// [`Self::prepare_w`] that returned true.
+    fn solve_w(&mut self, _h_gamma: f64, _b: &mut [f64]) {}
 }
 
 /// What the solver keeps of the solution besides its end.
@@ -431,8 +450,13 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             y: y0.to_vec(),
         });
     }
-    if options.method == Method::Sdirk4 {
-        return sdirk::integrate(system, t0, y0, t_end, options);
+    match options.method {
+        Method::Sdirk4 => return sdirk::integrate(system, t0, y0, t_end, options),
+        Method::Ros34pw2 => {
+            let tableau = rosenbrock::Transformed::ros34pw2();
+            return rosenbrock::integrate(system, t0, y0, t_end, options, &tableau);
+        }
+        Method::DormandPrince45 => {}
     }
     let n_events = system.event_count();
     let mut w = Work::new(n, n_events);
