@@ -47,6 +47,22 @@ fn one_impact(c: &mut Criterion) {
                 .launch
         })
     });
+    // The Rosenbrock-W method with the contact's structured solver at its operating point
+    // (rtol = atol = 1e-5: within the convergence criterion, docs/integrators.md).
+    let rosenbrock = m.with_solver(ImpactSolverParams {
+        rtol: 1e-5,
+        atol: 1e-5,
+        method: golfsim::ode::Method::Ros34pw2,
+        ..ImpactSolverParams::default()
+    });
+    group.bench_function("one_free_body_impact_ros34pw2_rtol_1e-5_atol_1e-5", |b| {
+        b.iter(|| {
+            rosenbrock
+                .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
+                .unwrap()
+                .launch
+        })
+    });
     // One forward-dynamics evaluation (kinematics, both force elements, CRBA, the sparse
     // factorisation) at a state in contact.
     let o = m.simulate(&d, "d", ImpactRecording::History).unwrap();
