@@ -193,3 +193,49 @@ fn ros34pw2_impact_converges_under_tolerance_halving_within_0_01_kmh_and_1_rpm()
         );
     }
 }
+
+#[test]
+fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
+    use golfsim::club::ClubParams;
+    use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
+    let mut impact = ImpactParams::default();
+    impact.full_club.shaft = FullClubShaft::Rigid;
+    let base = FullClubImpact::new(
+        &ClubParams::default(),
+        &BallParams::default(),
+        &impact,
+        9.81,
+    )
+    .unwrap();
+    let with = |method, rtol, atol| {
+        base.with_solver(ImpactSolverParams {
+            rtol,
+            atol,
+            method,
+            ..ImpactSolverParams::default()
+        })
+    };
+    let d = Delivery::default();
+    let run = |m: FullClubImpact| {
+        m.simulate(&d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap()
+            .attached
+            .outcome
+    };
+    let default = ImpactSolverParams::default();
+    let r = run(with(Method::DormandPrince45, 1e-10, 1e-12));
+    let e = run(with(Method::DormandPrince45, default.rtol, default.atol));
+    let w = run(with(Method::Ros34pw2, ROS_RTOL, ROS_ATOL));
+    let (dse, dwe) = differences(&e.launch, &r.launch);
+    let (dsw, dww) = differences(&w.launch, &r.launch);
+    println!(
+        "rigid full club: DP45 default {:?}: {dse:.2e} km/h {dwe:.2e} rpm; ROS34PW2 {:?}: \
+         {dsw:.2e} km/h {dww:.2e} rpm (against DP45 at 1e-10)",
+        e.stats, w.stats
+    );
+    assert!(
+        dsw < 0.01 && dww < 1.0,
+        "rigid full club: ROS34PW2 differs from the DP45 reference by {dsw:e} km/h and {dww:e} \
+         rpm (criterion 0.01 km/h, 1 rpm)"
+    );
+}

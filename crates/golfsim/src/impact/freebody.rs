@@ -67,8 +67,12 @@ pub struct ImpactSolverParams {
     /// without it (reported by each impact as `constraint_drift_m`), and projecting costs an
     /// extra evaluation per step.
     pub projection: bool,
-    /// Integration method (`dormand_prince45` or `sdirk4`). Default `dormand_prince45`: see
-    /// docs/integrators.md for the measured comparison on this problem.
+    /// Integration method (`dormand_prince45`, `sdirk4` or `ros34pw2`). Default
+    /// `dormand_prince45`: see docs/integrators.md and docs/impact.md for the measured
+    /// comparison on this problem. `ros34pw2` (the Rosenbrock-W method with the contact's
+    /// structured Jacobian) meets the convergence criterion at `rtol = atol = 1e-5`; it takes
+    /// fewer evaluations but costs about the same per free-body impact, and is about 1.3x
+    /// faster on the rigid full club.
     pub method: Method,
 }
 
