@@ -32,8 +32,12 @@ use super::{
 /// Number of stages.
 pub(super) const STAGES: usize = 4;
 /// Diagonal coefficient `gamma`.
+// The published 17-digit coefficients, kept as printed.
+#[allow(clippy::excessive_precision)]
 pub(super) const GAMMA: f64 = 4.358_665_215_084_590e-1;
 /// `alpha_ij` (strictly lower triangular): stage arguments `y + sum alpha_ij k_j`.
+// The published 17-digit coefficients, kept as printed.
+#[allow(clippy::excessive_precision)]
 pub(super) const ALPHA: [[f64; STAGES]; STAGES] = [
     [0.0, 0.0, 0.0, 0.0],
     [8.717_330_430_169_180_1e-1, 0.0, 0.0, 0.0],
@@ -46,6 +50,8 @@ pub(super) const ALPHA: [[f64; STAGES]; STAGES] = [
     [0.0, 0.0, 1.0, 0.0],
 ];
 /// `gamma_ij` (lower triangular, `gamma` on the diagonal).
+// The published 17-digit coefficients, kept as printed.
+#[allow(clippy::excessive_precision)]
 pub(super) const GAMMA_IJ: [[f64; STAGES]; STAGES] = [
     [GAMMA, 0.0, 0.0, 0.0],
     [-8.717_330_430_169_180_1e-1, GAMMA, 0.0, 0.0],
@@ -63,6 +69,8 @@ pub(super) const GAMMA_IJ: [[f64; STAGES]; STAGES] = [
     ],
 ];
 /// Weights `b` (order 3).
+// The published 17-digit coefficients, kept as printed.
+#[allow(clippy::excessive_precision)]
 pub(super) const B: [f64; STAGES] = [
     2.421_238_070_609_534_6e-1,
     -1.223_250_583_904_514_7,
@@ -70,6 +78,8 @@ pub(super) const B: [f64; STAGES] = [
     GAMMA,
 ];
 /// Weights of the embedded method (order 2).
+// The published 17-digit coefficients, kept as printed.
+#[allow(clippy::excessive_precision)]
 pub(super) const B_HAT: [f64; STAGES] = [
     3.781_090_314_581_936_9e-1,
     -9.604_229_221_242_317_8e-2,
