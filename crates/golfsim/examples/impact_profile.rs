@@ -2,7 +2,7 @@
 //! impacts (default 100, the default solver tolerances) and prints the time per impact, the
 //! integrator's work and the launch; with `HIST=1` also every accepted step (time, step, normal
 //! force, the slip speed recovered from the friction law). Instruction counts that hold under
-//! load (`METHOD=ros34pw2` picks another method): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
+//! load (`METHOD=ros34pw2` picks another method, `CLUB=rigid` the rigid full club): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
@@ -43,6 +43,31 @@ fn main() {
         ..defaults
     });
     let d = Delivery::default();
+    if std::env::var("CLUB").as_deref() == Ok("rigid") {
+        // The rigid full club (loaded grip) instead of the free body.
+        let mut impact = ImpactParams::default();
+        impact.full_club.shaft = golfsim::impact::full_club::FullClubShaft::Rigid;
+        let club = golfsim::impact::full_club::FullClubImpact::new(
+            &golfsim::club::ClubParams::default(),
+            &BallParams::default(),
+            &impact,
+            9.81,
+        )
+        .unwrap()
+        .with_solver(m.solver().clone());
+        let t0 = std::time::Instant::now();
+        let mut last = None;
+        for _ in 0..n.max(1) {
+            last = Some(
+                club.simulate(&d, "d", ImpactRecording::OutcomesOnly)
+                    .unwrap(),
+            );
+        }
+        let dt = t0.elapsed().as_secs_f64() / n.max(1) as f64;
+        let o = last.unwrap().attached.outcome;
+        println!("rigid full club {:.1} us/impact {:?}", dt * 1e6, o.stats);
+        return;
+    }
     let t0 = std::time::Instant::now();
     let mut last = None;
     for _ in 0..n.max(1) {

@@ -71,8 +71,8 @@ pub struct ImpactSolverParams {
     /// `dormand_prince45`: see docs/integrators.md and docs/impact.md for the measured
     /// comparison on this problem. `ros34pw2` (the Rosenbrock-W method with the contact's
     /// structured Jacobian) meets the convergence criterion at `rtol = atol = 1e-5`; it takes
-    /// fewer evaluations but costs about the same per free-body impact, and is about 1.3x
-    /// faster on the rigid full club.
+    /// about 23 % fewer evaluations than the default but costs 7 to 16 % more instructions
+    /// per impact (free body and rigid full club alike).
     pub method: Method,
 }
 
