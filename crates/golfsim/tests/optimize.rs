@@ -234,3 +234,42 @@ impl NameOf for Method {
         self.name()
     }
 }
+
+#[test]
+fn a_local_only_run_starts_from_the_warm_start() {
+    // global_fraction 0: the local stage begins at the warm start (not the box centre), as the
+    // local-method study of docs/optimizer.md needs.
+    let t = TestFunction::new(Kind::Sphere, N);
+    let start: Vec<f64> = t.optimum().iter().map(|v| v + 0.5).collect();
+    let p = OptimizeParams {
+        seed: 3,
+        budget_evaluations: 300,
+        global_fraction: 0.0,
+        local: Method::NelderMead { initial_step: 0.05 },
+        ..OptimizeParams::default()
+    };
+    let options = RunOptions {
+        record_points: true,
+        ..RunOptions::default()
+    };
+    let r = optimize(&t, &t.space(), &p, Some(&start), options).unwrap();
+    let points = r.checkpoint.points.as_ref().expect("points recorded");
+    let nearest = points
+        .iter()
+        .map(|q| distance(&q.x, &start))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        nearest < 1e-9,
+        "the warm start itself is evaluated (nearest point {nearest:.3e} from it, tol 1e-9)"
+    );
+    let f_start = t.f(&start);
+    let f_best = -r.best.evaluation.value().expect("feasible");
+    assert!(
+        f_best < 0.5 * f_start,
+        "300 Nelder-Mead steps from the start improve it: f {f_best:.3e} vs start {f_start:.3e}"
+    );
+    assert!(
+        r.checkpoint.history.iter().all(|h| h.stage == 1),
+        "no global stage ran"
+    );
+}

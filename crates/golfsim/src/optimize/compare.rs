@@ -35,6 +35,17 @@ pub struct SeedRun {
     pub curve: Vec<[f64; 2]>,
     /// Wall time [s].
     pub elapsed_s: f64,
+    /// The best point's full variable vector (a start for a later local study).
+    pub best_x: Vec<f64>,
+}
+
+/// Evaluations after which a best-so-far curve (from [`SeedRun::curve`]) first reaches
+/// `target` (`None`: never).
+pub fn evaluations_to(curve: &[[f64; 2]], target: f64) -> Option<u64> {
+    curve
+        .iter()
+        .find(|p| p[1] >= target)
+        .map(|p| p[0].round() as u64)
 }
 
 /// A candidate's runs.
@@ -176,6 +187,7 @@ pub fn compare(
                 evaluations: r.evaluations,
                 curve,
                 elapsed_s: r.elapsed_s,
+                best_x: r.best.x.clone(),
             };
             on_run(&c.name, &run);
             runs.push(run);

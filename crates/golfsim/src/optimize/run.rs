@@ -248,7 +248,8 @@ pub struct OptimizeResult {
 }
 
 /// Starts a run: `warm_start` is a full variable vector to begin from (the global stage's
-/// mean, or a member of its first population).
+/// mean, or a member of its first population; with `global_fraction` 0, the local stage's
+/// start).
 pub fn optimize(
     objective: &dyn Objective,
     space: &SearchSpace,
@@ -352,7 +353,12 @@ fn drive(
             let start_unit = if ck.stage == 0 {
                 ck.warm_start.as_ref().map(|w| space.to_unit(w))
             } else {
-                ck.best.as_ref().map(|b| b.unit.clone())
+                // The global stage's best; a local-only run (global_fraction 0) starts from
+                // the warm start.
+                ck.best
+                    .as_ref()
+                    .map(|b| b.unit.clone())
+                    .or_else(|| ck.warm_start.as_ref().map(|w| space.to_unit(w)))
             };
             run = Some(method.start(
                 UnitProblem::new(objective, &space, &log),
