@@ -24,8 +24,9 @@ pub struct OptimizeParams {
     /// Seed of every random number of the run. Default 1.
     pub seed: u64,
     /// Budget in objective evaluations (one evaluation is one simulated drive); a stage
-    /// stops at the first iteration boundary at or past its share. Default 6000 (two seeds
-    /// then agree to 0.25 yd on the default model; docs/optimizer.md).
+    /// stops at the first iteration boundary at or past its share. Default 6000 (fresh runs
+    /// with seeds 2 and 3 land within 0.34 yd of the stored seed-1 swing of the default
+    /// model; docs/optimizer.md).
     pub budget_evaluations: u64,
     /// Share of the budget for the global stage; the local stage gets the rest. Default 0.75.
     pub global_fraction: f64,
