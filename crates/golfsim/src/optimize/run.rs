@@ -24,8 +24,9 @@ pub struct OptimizeParams {
     /// Seed of every random number of the run. Default 1.
     pub seed: u64,
     /// Budget in objective evaluations (one evaluation is one simulated drive); a stage
-    /// stops at the first iteration boundary at or past its share. Default 6000 (two seeds
-    /// then agree to 0.25 yd on the default model; docs/optimizer.md).
+    /// stops at the first iteration boundary at or past its share. Default 6000 (fresh runs
+    /// with seeds 2 and 3 land within 0.34 yd of the stored seed-1 swing of the default
+    /// model; docs/optimizer.md).
     pub budget_evaluations: u64,
     /// Share of the budget for the global stage; the local stage gets the rest. Default 0.75.
     pub global_fraction: f64,
@@ -248,7 +249,8 @@ pub struct OptimizeResult {
 }
 
 /// Starts a run: `warm_start` is a full variable vector to begin from (the global stage's
-/// mean, or a member of its first population).
+/// mean, or a member of its first population; with `global_fraction` 0, the local stage's
+/// start).
 pub fn optimize(
     objective: &dyn Objective,
     space: &SearchSpace,
@@ -352,7 +354,12 @@ fn drive(
             let start_unit = if ck.stage == 0 {
                 ck.warm_start.as_ref().map(|w| space.to_unit(w))
             } else {
-                ck.best.as_ref().map(|b| b.unit.clone())
+                // The global stage's best; a local-only run (global_fraction 0) starts from
+                // the warm start.
+                ck.best
+                    .as_ref()
+                    .map(|b| b.unit.clone())
+                    .or_else(|| ck.warm_start.as_ref().map(|w| space.to_unit(w)))
             };
             run = Some(method.start(
                 UnitProblem::new(objective, &space, &log),
