@@ -444,6 +444,158 @@ fn crosses(direction: EventDirection, g0: f64, g1: f64) -> bool {
     }
 }
 
+/// An accepted step from `t` to `t_new`, `h` long (`t_new` is exactly the end time on the
+/// last step).
+#[derive(Clone, Copy, Debug)]
+struct Accepted {
+    t: f64,
+    h: f64,
+    t_new: f64,
+    last: bool,
+}
+
+/// What a solve records as it goes (samples, dense steps, located events) and the
+/// accepted-step bookkeeping shared by the steppers.
+struct Trace {
+    record: Record,
+    /// Builds the step's interpolant into `Work::dense` from `Work::y`, `y_new`, `k` and `h`.
+    fill_dense: fn(&mut Work, f64),
+    /// The stage holding `f(t_new, y_new)` after an accepted step (first same as last).
+    fsal: usize,
+    samples: Vec<(f64, Vec<f64>)>,
+    dense: Vec<DenseStep>,
+    events: Vec<EventHit>,
+}
+
+impl Trace {
+    /// An empty trace; with [`Record::Steps`] or [`Record::Dense`] it holds the sample
+    /// `(t, y)`.
+    fn new(record: Record, fill_dense: fn(&mut Work, f64), fsal: usize, t: f64, y: &[f64]) -> Self {
+        let mut samples = Vec::new();
+        if record != Record::Nothing {
+            samples.push((t, y.to_vec()));
+        }
+        Self {
+            record,
+            fill_dense,
+            fsal,
+            samples,
+            dense: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    fn finish(&mut self, t: f64, y: Vec<f64>, stop: StopReason, stats: SolverStats) -> Solution {
+        Solution {
+            t,
+            y,
+            stop,
+            events: std::mem::take(&mut self.events),
+            stats,
+            samples: std::mem::take(&mut self.samples),
+            dense: std::mem::take(&mut self.dense),
+        }
+    }
+
+    /// Records the dense step of `step` when dense output is asked for.
+    fn push_dense(&mut self, step: Accepted, w: &Work) {
+        if self.record == Record::Dense {
+            self.dense.push(DenseStep {
+                t0: step.t,
+                h: step.h,
+                coefficients: w.dense.clone(),
+            });
+        }
+    }
+
+    /// The bookkeeping of the accepted `step` from `(t, w.y)` to `(t_new, w.y_new)`: events
+    /// are detected at `t_new` and located on the interpolant (built only when an event
+    /// crossed or dense output is recorded), the step is recorded, the state advanced,
+    /// [`OdeSystem::after_step`] called, `w.k[0]` set to `f(t_new, y)` (copied from
+    /// `w.k[fsal]` unless the state was changed) and the events re-evaluated at the new state.
+    ///
+    /// Returns the solution when the solve ends with this step (a terminal event, or the last
+    /// step); otherwise `w.y` is the state at `t_new`.
+    fn accept<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        w: &mut Work,
+        step: Accepted,
+        stats: &mut SolverStats,
+    ) -> Option<Solution> {
+        let Accepted { t, h, t_new, last } = step;
+        let n = w.n;
+        let n_events = w.g_old.len();
+        let mut crossed = false;
+        if n_events > 0 {
+            system.events(t_new, &w.y_new, &mut w.g_new);
+            crossed =
+                (0..n_events).any(|i| crosses(system.event_direction(i), w.g_old[i], w.g_new[i]));
+        }
+        if crossed || self.record == Record::Dense {
+            (self.fill_dense)(w, h);
+        }
+
+        // Event location on the continuous solution of this step.
+        let mut terminal: Option<(usize, f64)> = None;
+        if crossed {
+            let mut hits: Vec<(usize, f64)> = Vec::new();
+            for i in 0..n_events {
+                if crosses(system.event_direction(i), w.g_old[i], w.g_new[i]) {
+                    let te = locate_event(system, i, t, h, w);
+                    hits.push((i, te));
+                }
+            }
+            hits.sort_by(|a, b| a.1.total_cmp(&b.1));
+            for (index, te) in hits {
+                let mut ye = vec![0.0; n];
+                evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
+                self.events.push(EventHit {
+                    index,
+                    t: te,
+                    y: ye,
+                });
+                if system.event_terminal(index) {
+                    terminal = Some((index, te));
+                    break;
+                }
+            }
+        }
+
+        if let Some((index, te)) = terminal {
+            let mut ye = vec![0.0; n];
+            evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
+            self.push_dense(step, w);
+            if self.record != Record::Nothing {
+                self.samples.push((te, ye.clone()));
+            }
+            return Some(self.finish(te, ye, StopReason::Event { index }, *stats));
+        }
+
+        self.push_dense(step, w);
+        std::mem::swap(&mut w.y, &mut w.y_new);
+        // First same as last: the stage is the derivative at the new point, unless the state
+        // is changed.
+        if system.after_step(t_new, &mut w.y) {
+            system.rhs(t_new, &w.y, &mut w.k[0]);
+            stats.rhs_evaluations += 1;
+        } else {
+            let (first, rest) = w.k.split_at_mut(1);
+            first[0].copy_from_slice(&rest[self.fsal - 1]);
+        }
+        if n_events > 0 {
+            system.events(t_new, &w.y, &mut w.g_old);
+        }
+        if self.record != Record::Nothing {
+            self.samples.push((t_new, w.y.clone()));
+        }
+        if last {
+            return Some(self.finish(t_new, w.y.clone(), StopReason::EndTime, *stats));
+        }
+        None
+    }
+}
+
 /// Integrates `system` from `(t0, y0)` towards `t_end` (> `t0`).
 ///
 /// Stops at `t_end` or at the first terminal event, whichever comes first. Events are located
@@ -494,12 +646,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     w.y.copy_from_slice(y0);
     let mut t = t0;
     let mut stats = SolverStats::default();
-    let mut samples = Vec::new();
-    let mut dense_steps = Vec::new();
-    let mut events = Vec::new();
-    if options.record != Record::Nothing {
-        samples.push((t, w.y.clone()));
-    }
+    let mut trace = Trace::new(options.record, Work::fill_dense, 6, t, &w.y);
 
     system.rhs(t, &w.y, &mut w.k[0]);
     stats.rhs_evaluations += 1;
@@ -563,101 +710,16 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         stats.accepted_steps += 1;
         let t_new = if last_step { t_end } else { t + h };
         // The interpolant is built only where it is needed: recorded, or an event crossed.
-        let mut crossed = false;
-        if n_events > 0 {
-            system.events(t_new, &w.y_new, &mut w.g_new);
-            crossed =
-                (0..n_events).any(|i| crosses(system.event_direction(i), w.g_old[i], w.g_new[i]));
+        let step = Accepted {
+            t,
+            h,
+            t_new,
+            last: last_step,
+        };
+        if let Some(solution) = trace.accept(system, &mut w, step, &mut stats) {
+            return Ok(solution);
         }
-        if crossed || options.record == Record::Dense {
-            w.fill_dense(h);
-        }
-
-        // Event location on the continuous solution of this step.
-        let mut terminal: Option<(usize, f64)> = None;
-        if crossed {
-            let mut hits: Vec<(usize, f64)> = Vec::new();
-            for i in 0..n_events {
-                let dir = system.event_direction(i);
-                if crosses(dir, w.g_old[i], w.g_new[i]) {
-                    let te = locate_event(system, i, t, h, &mut w);
-                    hits.push((i, te));
-                }
-            }
-            hits.sort_by(|a, b| a.1.total_cmp(&b.1));
-            for (index, te) in hits {
-                let mut ye = vec![0.0; n];
-                evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
-                events.push(EventHit {
-                    index,
-                    t: te,
-                    y: ye,
-                });
-                if system.event_terminal(index) {
-                    terminal = Some((index, te));
-                    break;
-                }
-            }
-        }
-
-        if let Some((index, te)) = terminal {
-            let mut ye = vec![0.0; n];
-            evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
-            if options.record == Record::Dense {
-                dense_steps.push(DenseStep {
-                    t0: t,
-                    h,
-                    coefficients: w.dense.clone(),
-                });
-            }
-            if options.record != Record::Nothing {
-                samples.push((te, ye.clone()));
-            }
-            return Ok(Solution {
-                t: te,
-                y: ye,
-                stop: StopReason::Event { index },
-                events,
-                stats,
-                samples,
-                dense: dense_steps,
-            });
-        }
-
-        if options.record == Record::Dense {
-            dense_steps.push(DenseStep {
-                t0: t,
-                h,
-                coefficients: w.dense.clone(),
-            });
-        }
-        std::mem::swap(&mut w.y, &mut w.y_new);
         t = t_new;
-        // FSAL: the last stage is the derivative at the new point, unless the state is changed.
-        if system.after_step(t, &mut w.y) {
-            system.rhs(t, &w.y, &mut w.k[0]);
-            stats.rhs_evaluations += 1;
-        } else {
-            let (first, rest) = w.k.split_at_mut(1);
-            first[0].copy_from_slice(&rest[5]);
-        }
-        if n_events > 0 {
-            system.events(t, &w.y, &mut w.g_old);
-        }
-        if options.record != Record::Nothing {
-            samples.push((t, w.y.clone()));
-        }
-        if last_step {
-            return Ok(Solution {
-                t,
-                y: w.y.clone(),
-                stop: StopReason::EndTime,
-                events,
-                stats,
-                samples,
-                dense: dense_steps,
-            });
-        }
         let mut factor = (0.9 * error.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
         if last_rejected {
             factor = factor.min(1.0);

@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, crosses, evaluate_dense, initial_step, locate_event, lu, DenseStep, EventHit,
-    OdeSystem, Record, Solution, SolverError, SolverOptions, SolverStats, StopReason, Work,
+    all_finite, initial_step, lu, Accepted, OdeSystem, Solution, SolverError, SolverOptions,
+    SolverStats, Trace, Work,
 };
 
 /// Number of stages.
@@ -385,12 +385,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     w.y.copy_from_slice(y0);
     let mut t = t0;
     let mut stats = SolverStats::default();
-    let mut samples = Vec::new();
-    let mut dense_steps = Vec::new();
-    let mut events = Vec::new();
-    if options.record != Record::Nothing {
-        samples.push((t, w.y.clone()));
-    }
+    let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
 
     let span = t_end - t0;
     let mut h = match options.initial_step_s {
@@ -473,99 +468,16 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
         let t_new = if last_step { t_end } else { t + h };
         system.rhs(t_new, &w.y_new, &mut w.k[6]);
         stats.rhs_evaluations += 1;
-        let mut crossed = false;
-        if n_events > 0 {
-            system.events(t_new, &w.y_new, &mut w.g_new);
-            crossed =
-                (0..n_events).any(|i| crosses(system.event_direction(i), w.g_old[i], w.g_new[i]));
+        let step = Accepted {
+            t,
+            h,
+            t_new,
+            last: last_step,
+        };
+        if let Some(solution) = trace.accept(system, &mut w, step, &mut stats) {
+            return Ok(solution);
         }
-        if crossed || options.record == Record::Dense {
-            fill_hermite(&mut w, h);
-        }
-
-        let mut terminal: Option<(usize, f64)> = None;
-        if crossed {
-            let mut hits: Vec<(usize, f64)> = Vec::new();
-            for i in 0..n_events {
-                if crosses(system.event_direction(i), w.g_old[i], w.g_new[i]) {
-                    let te = locate_event(system, i, t, h, &mut w);
-                    hits.push((i, te));
-                }
-            }
-            hits.sort_by(|a, b| a.1.total_cmp(&b.1));
-            for (index, te) in hits {
-                let mut ye = vec![0.0; n];
-                evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
-                events.push(EventHit {
-                    index,
-                    t: te,
-                    y: ye,
-                });
-                if system.event_terminal(index) {
-                    terminal = Some((index, te));
-                    break;
-                }
-            }
-        }
-
-        if let Some((index, te)) = terminal {
-            let mut ye = vec![0.0; n];
-            evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
-            if options.record == Record::Dense {
-                dense_steps.push(DenseStep {
-                    t0: t,
-                    h,
-                    coefficients: w.dense.clone(),
-                });
-            }
-            if options.record != Record::Nothing {
-                samples.push((te, ye.clone()));
-            }
-            return Ok(Solution {
-                t: te,
-                y: ye,
-                stop: StopReason::Event { index },
-                events,
-                stats,
-                samples,
-                dense: dense_steps,
-            });
-        }
-
-        if options.record == Record::Dense {
-            dense_steps.push(DenseStep {
-                t0: t,
-                h,
-                coefficients: w.dense.clone(),
-            });
-        }
-        std::mem::swap(&mut w.y, &mut w.y_new);
         t = t_new;
-        {
-            let (first, rest) = w.k.split_at_mut(1);
-            first[0].copy_from_slice(&rest[5]);
-        }
-        if system.after_step(t, &mut w.y) {
-            system.rhs(t, &w.y, &mut w.k[0]);
-            stats.rhs_evaluations += 1;
-        }
-        if n_events > 0 {
-            system.events(t, &w.y, &mut w.g_old);
-        }
-        if options.record != Record::Nothing {
-            samples.push((t, w.y.clone()));
-        }
-        if last_step {
-            return Ok(Solution {
-                t,
-                y: w.y.clone(),
-                stop: StopReason::EndTime,
-                events,
-                stats,
-                samples,
-                dense: dense_steps,
-            });
-        }
         if !all_finite(&w.k[0]) {
             return Err(SolverError::NonFinite { t, y: w.y.clone() });
         }
