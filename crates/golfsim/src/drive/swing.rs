@@ -20,10 +20,10 @@
 // Monogram notation (style.md: `p_WH`, `R_WC`) needs upper-case frame letters in names.
 #![allow(non_snake_case)]
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 
 use crate::golfer::address::AddressPose;
-use crate::golfer::model::{ClubKinematics, GolferError, GolferJointTorques, GolferModel};
+use crate::golfer::model::{ClubKinematics, GolferError, GolferModel};
 use crate::golfer::GolferTorques;
 use crate::multibody::{DriftReport, MultibodySystem, Scratch, State};
 use crate::ode::{integrate, EventDirection, OdeSystem, Record, Solution, SolverOptions};
@@ -187,10 +187,7 @@ pub fn run_swing(
     settings: &SwingSettings,
 ) -> Result<DriveSwing, GolferError> {
     let mb = &model.multibody;
-    let mut inner = MultibodySystem::new(mb);
-    inner
-        .elements
-        .push(Box::new(GolferJointTorques::new(model, *torques)));
+    let (inner, y0) = model.swing_start(torques, address)?;
     let mut system = DriveSwingSystem {
         inner,
         model,
@@ -203,13 +200,6 @@ pub fn run_swing(
         falling: false,
         below_tee: false,
     };
-    let mut start = State {
-        t: 0.0,
-        q: address.q.clone(),
-        v: DVector::zeros(mb.nv()),
-    };
-    mb.project(&mut start, &mut mb.scratch())?;
-    let y0 = system.inner.y_from_state(&start);
     let options = SolverOptions {
         rtol: settings.rtol,
         atol: settings.atol,

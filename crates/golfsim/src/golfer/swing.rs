@@ -269,6 +269,29 @@ impl GolferModel {
         }
     }
 
+    /// The multibody system of a swing driven by `torques` (generators and passive) and its
+    /// initial ODE state: `address` at rest, projected onto the constraints (shared with
+    /// `drive::swing`).
+    pub(crate) fn swing_start(
+        &self,
+        torques: &GolferTorques,
+        address: &AddressPose,
+    ) -> Result<(MultibodySystem<'_>, Vec<f64>), GolferError> {
+        let mb = &self.multibody;
+        let mut inner = MultibodySystem::new(mb);
+        inner
+            .elements
+            .push(Box::new(GolferJointTorques::new(self, *torques)));
+        let mut start = State {
+            t: 0.0,
+            q: address.q.clone(),
+            v: DVector::zeros(mb.nv()),
+        };
+        mb.project(&mut start, &mut mb.scratch())?;
+        let y0 = inner.y_from_state(&start);
+        Ok((inner, y0))
+    }
+
     /// Simulates a swing from `address` at rest with `torques` (generators and passive).
     pub fn simulate_swing(
         &self,
@@ -277,10 +300,7 @@ impl GolferModel {
         options: &SwingOptions,
     ) -> Result<Swing, GolferError> {
         let mb = &self.multibody;
-        let mut inner = MultibodySystem::new(mb);
-        inner
-            .elements
-            .push(Box::new(GolferJointTorques::new(self, *torques)));
+        let (inner, y0) = self.swing_start(torques, address)?;
         let mut system = SwingSystem {
             inner,
             model: self,
@@ -290,13 +310,6 @@ impl GolferModel {
             armed: false,
             downswing: false,
         };
-        let mut start = State {
-            t: 0.0,
-            q: address.q.clone(),
-            v: DVector::zeros(mb.nv()),
-        };
-        mb.project(&mut start, &mut mb.scratch())?;
-        let y0 = system.inner.y_from_state(&start);
         let solver = SolverOptions {
             rtol: options.rtol,
             atol: options.atol,
