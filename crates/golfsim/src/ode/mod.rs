@@ -646,6 +646,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     w.y.copy_from_slice(y0);
     let mut t = t0;
     let mut stats = SolverStats::default();
+    // FSAL: the last stage k[6] is f at the new point.
     let mut trace = Trace::new(options.record, Work::fill_dense, 6, t, &w.y);
 
     system.rhs(t, &w.y, &mut w.k[0]);
@@ -709,7 +710,6 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         // Accepted step.
         stats.accepted_steps += 1;
         let t_new = if last_step { t_end } else { t + h };
-        // The interpolant is built only where it is needed: recorded, or an event crossed.
         let step = Accepted {
             t,
             h,

@@ -385,6 +385,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     w.y.copy_from_slice(y0);
     let mut t = t0;
     let mut stats = SolverStats::default();
+    // k[6] is f at the new point, evaluated after each accepted step.
     let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
 
     let span = t_end - t0;

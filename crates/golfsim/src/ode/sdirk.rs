@@ -309,6 +309,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     w.y.copy_from_slice(y0);
     let mut t = t0;
     let mut stats = SolverStats::default();
+    // Stiffly accurate: the last stage's derivative k[STAGES] is f at the new point.
     let mut trace = Trace::new(options.record, fill_hermite, STAGES, t, &w.y);
 
     system.rhs(t, &w.y, &mut w.k[0]);
