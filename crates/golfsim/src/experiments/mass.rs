@@ -14,9 +14,11 @@ use serde_json::{json, Value};
 
 use super::sweep::{run_sequence, write_points, PointResult, SequencePoint};
 use super::{polyfit, polyval, scenario_swing, ExperimentError, Runner, Size, Status};
+use crate::drive::{DriveModel, PhaseTimes};
 use crate::impact::geometry::intersection_volume;
 use crate::impact::ContactModel;
-use crate::plot::{Figure, Panel, Series};
+use crate::params::Scenario;
+use crate::plot::{Figure, Panel, Series, XyPanel};
 
 /// The masses in processing order [g]: the start mass, then downwards, then upwards.
 pub fn masses_in_order(size: Size) -> Vec<f64> {
@@ -83,6 +85,137 @@ pub fn normal_impulse_1d(
     y[2]
 }
 
+/// The scenario with a head of `mass_g` grams, its inertia tensor scaled by the mass ratio
+/// (validated).
+pub fn scenario_with_mass(scenario: &Scenario, mass_g: f64) -> Result<Scenario, ExperimentError> {
+    let mut sc = scenario.clone();
+    let f = mass_g * 1e-3 / scenario.club.head.mass_kg;
+    let h = &mut sc.club.head;
+    h.mass_kg = mass_g * 1e-3;
+    for x in [
+        &mut h.inertia_xx_kg_m2,
+        &mut h.inertia_yy_kg_m2,
+        &mut h.inertia_zz_kg_m2,
+        &mut h.inertia_xy_kg_m2,
+        &mut h.inertia_xz_kg_m2,
+        &mut h.inertia_yz_kg_m2,
+    ] {
+        *x *= f;
+    }
+    sc.validate()?;
+    Ok(sc)
+}
+
+/// The masses whose clubhead paths are drawn: the lightest, the heaviest, 200 g and two
+/// between (those of the completed points nearest to 140 and 240 g), each once.
+fn trace_masses(masses: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = Vec::new();
+    for target in [f64::NEG_INFINITY, 140.0, 200.0, 240.0, f64::INFINITY] {
+        let near = masses.iter().copied().min_by(|a, b| {
+            let d = |x: f64| {
+                if target.is_finite() {
+                    (x - target).abs()
+                } else if target > 0.0 {
+                    -x
+                } else {
+                    x
+                }
+            };
+            d(*a).total_cmp(&d(*b))
+        });
+        if let Some(m) = near {
+            if !out.iter().any(|x| (x - m).abs() < 1e-9) {
+                out.push(m);
+            }
+        }
+    }
+    out.sort_by(f64::total_cmp);
+    out
+}
+
+/// The clubhead (CG) path of each point's swing for a few masses ([`trace_masses`]), from
+/// the start to the strike: `path_traces.csv` (mass, time, position, speed) and
+/// `path_traces.svg/png` (face-on, down the line from above, and the speed against time
+/// before impact).
+fn path_traces(runner: &Runner, results: &[&PointResult]) -> Result<Vec<f64>, ExperimentError> {
+    let feasible: Vec<&PointResult> = results
+        .iter()
+        .copied()
+        .filter(|p| p.discard.is_none())
+        .collect();
+    let masses = trace_masses(&feasible.iter().map(|p| p.value).collect::<Vec<_>>());
+    let mut rows = Vec::new();
+    let mut face_on = Vec::new();
+    let mut top = Vec::new();
+    let mut speed = Vec::new();
+    for &m in &masses {
+        let Some(p) = feasible.iter().find(|p| (p.value - m).abs() < 1e-9) else {
+            continue;
+        };
+        let sc = scenario_with_mass(&runner.scenario, m)?;
+        let model = DriveModel::new(&sc)?;
+        let mut times = PhaseTimes::default();
+        let run = model
+            .run(&p.timings, &mut times)
+            .map_err(|d| ExperimentError::Simulation(format!("{}: {d}", p.label)))?;
+        let Ok(outcome) = &run.result else {
+            continue;
+        };
+        let t_imp = outcome.impact_time_s;
+        let swing = model.swing_history(&run, t_imp);
+        let name = format!("{m:.0} g");
+        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        for s in &swing.samples {
+            let x = s.head_cg_m;
+            let v = s.head_cg_velocity_mps;
+            let sp = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            rows.push(vec![m, s.t_s, x[0], x[1], x[2], sp]);
+            a.push([x[0], x[2]]);
+            b.push([x[0], x[1]]);
+            c.push([s.t_s - t_imp, sp]);
+        }
+        face_on.push(Series::line(name.clone(), a));
+        top.push(Series::line(name.clone(), b));
+        speed.push(Series::line(name, c));
+    }
+    runner.write_csv(
+        "path_traces.csv",
+        &[
+            "mass_g",
+            "t_s",
+            "head_cg_x_m",
+            "head_cg_y_m",
+            "head_cg_z_m",
+            "head_cg_speed_mps",
+        ],
+        &rows,
+    )?;
+    let view = |title: &str, yl: &str, series: Vec<Series>| {
+        Panel::from(XyPanel {
+            series,
+            equal_aspect: true,
+            ..XyPanel::new(title, "x (to the target) [m]", yl)
+        })
+    };
+    let fig = Figure::new(
+        "E3 clubhead (CG) paths, each mass's optimised swing, start to impact",
+        vec![
+            view("face-on", "z (up) [m]", face_on),
+            view("from above", "y (towards the golfer) [m]", top),
+            Panel::xy(
+                "head CG speed",
+                "time before impact [s]",
+                "speed [m/s]",
+                speed,
+            ),
+        ],
+    )
+    .with_columns(3)
+    .with_size(1800, 650);
+    runner.save_figure("path_traces", &fig)?;
+    Ok(masses)
+}
+
 /// Runs E3.
 pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
     let s = &runner.scenario;
@@ -90,21 +223,7 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
     let order = masses_in_order(runner.options.size);
     let mut points = Vec::new();
     for (i, &m) in order.iter().enumerate() {
-        let mut sc = s.clone();
-        let f = m / m0_g;
-        let h = &mut sc.club.head;
-        h.mass_kg = m * 1e-3;
-        for x in [
-            &mut h.inertia_xx_kg_m2,
-            &mut h.inertia_yy_kg_m2,
-            &mut h.inertia_zz_kg_m2,
-            &mut h.inertia_xy_kg_m2,
-            &mut h.inertia_xz_kg_m2,
-            &mut h.inertia_yz_kg_m2,
-        ] {
-            *x *= f;
-        }
-        sc.validate()?;
+        let sc = scenario_with_mass(s, m)?;
         // Warm start: the neighbour towards 200 g (already done: processing order).
         let warm_from = if i == 0 {
             None
@@ -248,7 +367,11 @@ fn analyse(runner: &Runner, results: &[PointResult]) -> Result<Value, Experiment
     .with_columns(2)
     .with_size(1400, 1500);
     runner.save_figure("mass", &fig)?;
+    runner.reporter.stage("path traces", 1);
+    let traced = path_traces(runner, &r)?;
+    runner.reporter.advance(1);
     Ok(json!({
+        "path_trace_masses_g": traced,
         "masses_g": m,
         "club_speed_fit": speed_fit,
         "carry_fit": carry_fit,
@@ -272,6 +395,16 @@ mod tests {
         assert_eq!(full[10], 100.0);
         assert_eq!(full[11], 210.0);
         assert_eq!(*full.last().expect("masses"), 280.0);
+    }
+
+    #[test]
+    fn path_traces_take_the_ends_200_g_and_two_between() {
+        let full: Vec<f64> = (10..=28).map(|k| 10.0 * k as f64).collect();
+        assert_eq!(trace_masses(&full), vec![100.0, 140.0, 200.0, 240.0, 280.0]);
+        assert_eq!(
+            trace_masses(&[190.0, 200.0, 210.0]),
+            vec![190.0, 200.0, 210.0]
+        );
     }
 
     #[test]
