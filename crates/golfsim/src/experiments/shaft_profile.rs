@@ -121,6 +121,11 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
     for w in warm.iter_mut().skip(N_TIMINGS) {
         *w = 1.0;
     }
+    // With the rigid club in the golfer (the default `drive.shaft`) EI does not enter the
+    // drive: the search is then over the swing only, and the results say so.
+    let golfer_shaft = serde_json::to_value(base.drive.shaft).unwrap_or(Value::Null);
+    let ei_enters_drive = base.drive.shaft != crate::impact::full_club::FullClubShaft::Rigid;
+    runner.set("drive_shaft", golfer_shaft.clone());
     runner.set("points", json!(POINT_NAMES));
     runner.set("bounds", json!([0.5, 2.0]));
     runner.set(
@@ -243,6 +248,13 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
         "optimised_carry_m": b[names.iter().position(|n| *n == "carry_m").unwrap_or(0)],
         "evaluations": r.evaluations,
         "stiffness_sensitivity_default_swing": sensitivity,
+        "drive_shaft": golfer_shaft,
+        "ei_enters_drive": ei_enters_drive,
+        "note": if ei_enters_drive {
+            Value::Null
+        } else {
+            json!("drive.shaft is rigid: the golfer swings a rigid club, EI does not enter the drive and the profile found is arbitrary (docs/experiments/shaft-profile.md)")
+        },
         "timings": super::timings_json(&timings),
     });
     runner.write_json("results.json", &summary)?;
