@@ -378,3 +378,71 @@ fn swing_outputs_converge_as_ritz_coordinates_are_added_and_u0333_is_within_1_pe
         );
     }
 }
+
+#[test]
+fn swing_like_twist_gap_is_the_ritz_bend_twist_coupling_elastic_twists_and_corrected_head_twists_agree_within_5_percent(
+) {
+    // docs/shaft.md, "Ritz beam against the segment chain": on the half-speed swing the head
+    // twists of Ritz u0333 and chain 20 differ by 56 % of the chain's 1.06 deg peak. The
+    // torsion coordinates themselves agree (Ritz -phi(L), chain minus the sum of its torsion
+    // joints); the gap is `I = int w' v'' ds`, the e1 curvature of the Ritz section rotation
+    // R_e3(v') R_e2(-w') R_e1(phi) that its strain energy GJ phi'^2/2 does not see. The
+    // Ritz head twist plus I matches the chain's.
+    let shaft = ShaftParams::default();
+    let m = SwingLikeGrip::half_speed();
+    let span = (0.0, m.duration_s + 0.02);
+    // Per sample: head twist (swing-twist), elastic twist, I.
+    let run = |model| {
+        let club = GripDrivenClub::with_trajectory(&assembly(&shaft, model), Arc::new(m), span, G)
+            .unwrap();
+        let (sol, _, _) = club.integrate(&options(1e-7, 1e-3), &|_| {}).unwrap();
+        let mut scratch = club.model().scratch();
+        let mut y = vec![0.0; club.model().nq() + club.model().nv()];
+        (0..=200)
+            .map(|k| {
+                let t = span.0 + (span.1 - span.0) * k as f64 / 200.0;
+                let st = club.state_at(&sol, t, &mut y).unwrap();
+                let s = club.sample(&st, &mut scratch).unwrap();
+                [
+                    s.twist_rad,
+                    club.elastic_twist_rad(&st),
+                    club.bend_twist_coupling_rad(&st),
+                ]
+            })
+            .collect::<Vec<_>>()
+    };
+    let ritz = run(ShaftModel::ritz(RitzCounts::DEFAULT));
+    let chain = run(ShaftModel::chain(20));
+    let peak = |f: &dyn Fn(&[f64; 3]) -> f64| chain.iter().map(|x| f(x).abs()).fold(0.0, f64::max);
+    let diff = |f: &dyn Fn(&[f64; 3]) -> f64| {
+        ritz.iter()
+            .zip(&chain)
+            .map(|(r, c)| (f(r) - f(c)).abs())
+            .fold(0.0, f64::max)
+    };
+    let head = diff(&|x| x[0]);
+    let elastic = diff(&|x| x[1]);
+    let corrected = ritz
+        .iter()
+        .zip(&chain)
+        .map(|(r, c)| (r[0] + r[2] - c[0]).abs())
+        .fold(0.0, f64::max);
+    let (p_head, p_elastic) = (peak(&|x| x[0]), peak(&|x| x[1]));
+    eprintln!(
+        "max |ritz - chain|: head twist {head:e} rad, elastic twist {elastic:e}, head twist + I {corrected:e}; chain peaks {p_head:e}, {p_elastic:e}; chain's |I| = {:e}",
+        peak(&|x| x[2])
+    );
+    assert_eq!(
+        peak(&|x| x[2]),
+        0.0,
+        "the chain has no bend-twist coupling term"
+    );
+    assert!(
+        elastic <= 0.05 * p_elastic,
+        "elastic twist: max difference {elastic:e} rad must be within 5 % of the chain's peak {p_elastic:e}"
+    );
+    assert!(
+        corrected <= 0.05 * p_head,
+        "Ritz head twist + int w'v'' against the chain's head twist: max difference {corrected:e} rad must be within 5 % of the chain's peak {p_head:e}"
+    );
+}

@@ -27,8 +27,11 @@ use std::sync::Arc;
 
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
+use super::chain::ChainJoints;
 use super::grip_kinematics::GripKinematics;
-use crate::club::assembly::{static_equilibrium, AttachedClub, ClubAssembly, StaticsError};
+use crate::club::assembly::{
+    static_equilibrium, AttachedClub, ClubAssembly, ShaftModel, StaticsError,
+};
 use crate::impact::{Delivery, HeadState};
 use crate::multibody::{
     Inputs, JointKind, Multibody, MultibodyError, MultibodySystem, PoseSample, PoseSpline,
@@ -475,6 +478,49 @@ impl GripDrivenClub {
         })
     }
 
+    /// The shaft's elastic torsion at the hosel entry about `Z_G` [rad] (right-hand rule up
+    /// the shaft, the sign of [`GripDrivenSample::twist_rad`]), from the torsion coordinates
+    /// themselves rather than from the head's orientation: the Ritz beam's `-phi(L)` (its
+    /// section rotation is `R_e3(v') R_e2(-w') R_e1(phi)`, `e1 = -Z_G`), the chain's minus the
+    /// sum of its torsion-joint angles (each about its own segment's `e1`); 0 for a rigid
+    /// shaft or a chain without torsion joints. The twist of the head's orientation differs
+    /// from it by the geometric twist of the bent axis (docs/shaft.md).
+    pub fn elastic_twist_rad(&self, state: &State) -> f64 {
+        match (self.assembly.model(), self.assembly.ritz_body()) {
+            (ShaftModel::Ritz { .. }, Some(body)) => {
+                let eta: Vec<f64> = self.elastic.iter().map(|&(iq, _)| state.q[iq]).collect();
+                -body.tip(&eta).twist_rad
+            }
+            (
+                ShaftModel::Chain {
+                    segments,
+                    joints: ChainJoints::BendingTorsion,
+                },
+                _,
+            ) => {
+                // The torsion joints' coordinates come last (ClubAssembly's ElasticDofs).
+                let n = self.elastic.len();
+                -self.elastic[n - segments..]
+                    .iter()
+                    .map(|&(iq, _)| state.q[iq])
+                    .sum::<f64>()
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// For the Ritz beam, `I = int_0^L w' v'' ds` at the hosel entry
+    /// ([`super::ritz::RitzBeam::bend_twist_coupling_rad`]); 0 for other shaft models. The
+    /// Ritz beam's head twist about `Z_G` plus `I` is the twist of a beam whose torsion strain
+    /// is the exact `e1` curvature of its sections (docs/shaft.md).
+    pub fn bend_twist_coupling_rad(&self, state: &State) -> f64 {
+        self.assembly.ritz_body().map_or(0.0, |body| {
+            let eta: Vec<f64> = self.elastic.iter().map(|&(iq, _)| state.q[iq]).collect();
+            let beam = body.beam();
+            beam.bend_twist_coupling_rad(beam.length_m(), &eta)
+        })
+    }
+
     /// The head's state at `state` (for [`Delivery::from_state`]).
     pub fn head_state(&self, state: &State, scratch: &mut Scratch) -> HeadState {
         let h = &self.club.handle;
@@ -530,7 +576,14 @@ impl GripDrivenClub {
         Ok((sol?, start, iterations))
     }
 
-    fn state_at(&self, sol: &Solution, t: f64, y: &mut [f64]) -> Result<State, GripDrivenError> {
+    /// The state of the dense solution `sol` (from [`Self::integrate`]) at time `t`; `y` is
+    /// scratch of length `nq + nv`.
+    pub fn state_at(
+        &self,
+        sol: &Solution,
+        t: f64,
+        y: &mut [f64],
+    ) -> Result<State, GripDrivenError> {
         sol.interpolate(t, y)?;
         let nq = self.model.nq();
         Ok(State {

@@ -599,6 +599,32 @@ impl RitzBeam {
         out.copy_from_slice(&buf[..n]);
     }
 
+    /// `int_0^s w' v'' ds` [rad] for coordinates `q`: the part of the torsion curvature of
+    /// the section rotation `R_e3(v') R_e2(-w') R_e1(phi)` (its `e1` component is
+    /// `phi' + w' v''`) that the strain energy `GJ phi'^2 / 2` does not see; the head's twist
+    /// that bending in two planes adds without torsion strain (docs/shaft.md, "Ritz beam
+    /// against the segment chain"). Simpson's rule on 200 intervals (the integrand is a
+    /// polynomial of the shape degree).
+    pub fn bend_twist_coupling_rad(&self, s: f64, q: &[f64]) -> f64 {
+        let m = 200;
+        let h = s / m as f64;
+        (0..=m)
+            .map(|i| {
+                let d = self.deflection(i as f64 * h, q);
+                let weight = if i == 0 || i == m {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                weight * d.w_slope * d.v_curvature_per_m
+            })
+            .sum::<f64>()
+            * h
+            / 3.0
+    }
+
     /// The deflection at `s` for coordinates `q` (length `n_coordinates`). Never allocates.
     pub fn deflection(&self, s: f64, q: &[f64]) -> SectionDeflection {
         debug_assert_eq!(q.len(), self.n_coordinates());
