@@ -143,7 +143,8 @@ fn ritz_and_segment_chain_agree_on_lead_and_droop_of_a_swing_like_motion_within_
     // with bending and torsion joints (chain 20 vs 40: 0.02 % in lead and droop), on the
     // half-speed analytic swing (peaks about 11 cm lead and 6 cm droop, the range of measured
     // swings). The twist does not agree (docs/shaft.md: 57 % of its 1.1 deg peak, both sides
-    // converged): printed, not asserted. At full speed (20 cm lead) the gap is 10 % in lead.
+    // converged) until the Ritz section rotation got its bend-twist term int w'v' ds: now
+    // 2.3 %, tested below. At full speed (20 cm lead) the gap is 10 % in lead.
     let shaft = ShaftParams::default();
     let m = SwingLikeGrip::half_speed();
     let span = (0.0, m.duration_s + 0.02);
@@ -380,14 +381,14 @@ fn swing_outputs_converge_as_ritz_coordinates_are_added_and_u0333_is_within_1_pe
 }
 
 #[test]
-fn swing_like_twist_gap_is_the_ritz_bend_twist_coupling_elastic_twists_and_corrected_head_twists_agree_within_5_percent(
+fn ritz_with_bend_twist_term_and_chain_agree_on_head_and_elastic_twist_of_the_half_speed_swing_within_5_percent_of_peak(
 ) {
-    // docs/shaft.md, "Ritz beam against the segment chain": on the half-speed swing the head
-    // twists of Ritz u0333 and chain 20 differ by 56 % of the chain's 1.06 deg peak. The
-    // torsion coordinates themselves agree (Ritz -phi(L), chain minus the sum of its torsion
-    // joints); the gap is `I = int w' v'' ds`, the e1 curvature of the Ritz section rotation
-    // R_e3(v') R_e2(-w') R_e1(phi) that its strain energy GJ phi'^2/2 does not see. The
-    // Ritz head twist plus I matches the chain's.
+    // docs/shaft.md, "Ritz beam against the segment chain": without the bend-twist term
+    // I = int w' v'' ds in its section rotation, the Ritz u0333 head twist was 56 % of the
+    // chain's 1.06 deg peak off (its torsion curvature phi' + w' v'' against a strain energy
+    // GJ phi'^2/2), while the torsion coordinates agreed (1.7 %). With the section rotation
+    // R_e3(v') R_e2(-w') R_e1(phi - I) both agree. I itself is large here (0.6 deg), so the
+    // test would fail without it.
     let shaft = ShaftParams::default();
     let m = SwingLikeGrip::half_speed();
     let span = (0.0, m.duration_s + 0.02);
@@ -413,36 +414,29 @@ fn swing_like_twist_gap_is_the_ritz_bend_twist_coupling_elastic_twists_and_corre
     };
     let ritz = run(ShaftModel::ritz(RitzCounts::DEFAULT));
     let chain = run(ShaftModel::chain(20));
-    let peak = |f: &dyn Fn(&[f64; 3]) -> f64| chain.iter().map(|x| f(x).abs()).fold(0.0, f64::max);
-    let diff = |f: &dyn Fn(&[f64; 3]) -> f64| {
+    let peak = |r: &[[f64; 3]], i: usize| r.iter().map(|x| x[i].abs()).fold(0.0, f64::max);
+    let diff = |i: usize| {
         ritz.iter()
             .zip(&chain)
-            .map(|(r, c)| (f(r) - f(c)).abs())
+            .map(|(r, c)| (r[i] - c[i]).abs())
             .fold(0.0, f64::max)
     };
-    let head = diff(&|x| x[0]);
-    let elastic = diff(&|x| x[1]);
-    let corrected = ritz
-        .iter()
-        .zip(&chain)
-        .map(|(r, c)| (r[0] + r[2] - c[0]).abs())
-        .fold(0.0, f64::max);
-    let (p_head, p_elastic) = (peak(&|x| x[0]), peak(&|x| x[1]));
+    let (head, elastic) = (diff(0), diff(1));
+    let (p_head, p_elastic, p_i) = (peak(&chain, 0), peak(&chain, 1), peak(&ritz, 2));
     eprintln!(
-        "max |ritz - chain|: head twist {head:e} rad, elastic twist {elastic:e}, head twist + I {corrected:e}; chain peaks {p_head:e}, {p_elastic:e}; chain's |I| = {:e}",
-        peak(&|x| x[2])
+        "max |ritz - chain|: head twist {head:e} rad, elastic twist {elastic:e}; chain peaks {p_head:e}, {p_elastic:e}; Ritz peak |I| {p_i:e}"
     );
-    assert_eq!(
-        peak(&|x| x[2]),
-        0.0,
-        "the chain has no bend-twist coupling term"
+    assert_eq!(peak(&chain, 2), 0.0, "the chain has no bend-twist term");
+    assert!(
+        p_i >= 0.3 * p_head,
+        "the bend-twist term {p_i:e} rad must matter on this swing (>= 30 % of the twist peak {p_head:e})"
     );
     assert!(
         elastic <= 0.05 * p_elastic,
         "elastic twist: max difference {elastic:e} rad must be within 5 % of the chain's peak {p_elastic:e}"
     );
     assert!(
-        corrected <= 0.05 * p_head,
-        "Ritz head twist + int w'v'' against the chain's head twist: max difference {corrected:e} rad must be within 5 % of the chain's peak {p_head:e}"
+        head <= 0.05 * p_head,
+        "head twist: max difference {head:e} rad must be within 5 % of the chain's peak {p_head:e}"
     );
 }

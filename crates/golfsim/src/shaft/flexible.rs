@@ -8,8 +8,11 @@
 //! - one per quadrature point of the beam (mass `mu w`, inertia `diag(rhoJ, rhoI, rhoI) w` in
 //!   section axes), at `(s + u(s) - s_f(s)) e1 + v(s) e2 + w(s) e3`, with the foreshortening
 //!   `s_f(s) = 1/2 int_0^s (v'^2 + w'^2)` (the geometric stiffening) and the section rotation
-//!   `R = R_e3(v') R_e2(-w') R_e1(phi)`, an exact rotation whose small-angle form is the
-//!   beam's `(phi, -w', v')`;
+//!   `R = R_e3(v') R_e2(-w') R_e1(phi - I)`, an exact rotation whose small-angle form is the
+//!   beam's `(phi, -w', v')`, with the bend-twist term `I(s) = int_0^s w' v'' ds` (quadratic in
+//!   the coordinates, modelled with the foreshortening): the `e1` component of `R^T R'` is
+//!   then `phi'`, so `GJ phi'^2 / 2` is the exact torsion energy (without `I` the head turned
+//!   by `-I(L)` at no cost in two-plane bending, docs/shaft.md);
 //! - the rigid butt stub (above the clamp, fixed in `F`) and the rigid hosel stub (moving
 //!   with the tip section), so the body carries the whole shaft and its engine body needs no
 //!   mass of its own.
@@ -37,6 +40,9 @@ struct PointShapes {
     torsion: [f64; MAXN],
     /// `H_kl(s) = int_0^s psi_k' psi_l' ds`.
     fore: [[f64; MAXN]; MAXN],
+    /// `C_kl(s) = int_0^s psi_k' psi_l'' ds` (`k` a `w` shape, `l` a `v` shape): the
+    /// bend-twist term `int_0^s w' v'' ds = w^T C v`.
+    twist: [[f64; MAXN]; MAXN],
 }
 
 /// The Ritz beam as a flexible body. Immutable; share it between threads in an `Arc`.
@@ -77,19 +83,23 @@ impl RitzFlexibleBody {
                 bend_slope: [0.0; MAXN],
                 torsion: [0.0; MAXN],
                 fore: [[0.0; MAXN]; MAXN],
+                twist: [[0.0; MAXN]; MAXN],
             };
             beam.shape(Direction::Axial, s, 0, &mut p.axial[..c.axial]);
             beam.shape(Direction::BendingV, s, 0, &mut p.bend[..nb]);
             beam.shape(Direction::BendingV, s, 1, &mut p.bend_slope[..nb]);
             beam.shape(Direction::Torsion, s, 0, &mut p.torsion[..c.torsion]);
             // H_kl(s) by Gauss on [0, s], exact for the polynomial shapes (degree 2 nb).
-            let mut d1 = [0.0; MAXN];
+            // C_kl(s) alike (degree 2 nb - 1).
+            let (mut d1, mut d2) = ([0.0; MAXN], [0.0; MAXN]);
             let half = 0.5 * s;
             for (g, wg) in inner.0.iter().zip(&inner.1) {
                 beam.shape(Direction::BendingV, half * (1.0 + g), 1, &mut d1[..nb]);
+                beam.shape(Direction::BendingV, half * (1.0 + g), 2, &mut d2[..nb]);
                 for k in 0..nb {
                     for l in 0..nb {
                         p.fore[k][l] += wg * half * d1[k] * d1[l];
+                        p.twist[k][l] += wg * half * d1[k] * d2[l];
                     }
                 }
             }
@@ -200,6 +210,27 @@ impl RitzFlexibleBody {
             c += eta[ot + i] * p.torsion[i];
             cd += eta_dot[ot + i] * p.torsion[i];
         }
+        // The bend-twist term: the section turns by phi - w^T C v about its axis, so that
+        // its torsion curvature (e1 of R^T R') is phi' and GJ phi'^2 / 2 its exact energy.
+        let (mut cw, mut cv) = ([0.0; MAXN], [0.0; MAXN]);
+        let mut c_bias = 0.0;
+        if self.foreshortening {
+            for kw in 0..nw {
+                for l in 0..nv {
+                    let ckl = p.twist[kw][l];
+                    cw[kw] += ckl * eta[ov + l];
+                    cv[l] += ckl * eta[ow + kw];
+                    c_bias -= 2.0 * ckl * eta_dot[ow + kw] * eta_dot[ov + l];
+                }
+            }
+            for kw in 0..nw {
+                c -= eta[ow + kw] * cw[kw];
+                cd -= eta_dot[ow + kw] * cw[kw];
+            }
+            for l in 0..nv {
+                cd -= eta_dot[ov + l] * cv[l];
+            }
+        }
         let (sa, ca) = a.sin_cos();
         let (sb, cb) = b.sin_cos();
         let (sc, cc) = c.sin_cos();
@@ -248,6 +279,12 @@ impl RitzFlexibleBody {
         for i in 0..nt {
             out.partial_angular[base + ot + i] = a3 * p.torsion[i];
         }
+        for l in 0..nv {
+            out.partial_angular[base + ov + l] -= a3 * cv[l];
+        }
+        for kw in 0..nw {
+            out.partial_angular[base + ow + kw] -= a3 * cw[kw];
+        }
         let fore_d: f64 = grad[0][..nv]
             .iter()
             .zip(&eta_dot[ov..ov + nv])
@@ -259,7 +296,7 @@ impl RitzFlexibleBody {
         let a2_dot = Vector3::new(-ca, -sa, 0.0) * ad;
         let a3_dot =
             Vector3::new(-sa * cb, ca * cb, 0.0) * ad + Vector3::new(-ca * sb, -sa * sb, -cb) * bd;
-        out.angular_bias[k] = a2_dot * bd + a3_dot * cd;
+        out.angular_bias[k] = a2_dot * bd + a3_dot * cd + a3 * c_bias;
         out.linear_bias[k] = Vector3::new(-fore_dd, 0.0, 0.0);
     }
 
@@ -296,6 +333,13 @@ impl RitzFlexibleBody {
                 }
             }
             fore = fore * 0.5;
+            for k in 0..nw {
+                let mut row = zero;
+                for l in 0..nv {
+                    row += eta[ov + l] * p.twist[k][l];
+                }
+                phi = phi - eta[ow + k] * row;
+            }
         }
         let rot = DualPose::rotation_about(&[0.0, 0.0, 1.0], vs)
             .compose(&DualPose::rotation_about(&[0.0, 1.0, 0.0], -ws))
