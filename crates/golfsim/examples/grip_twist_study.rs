@@ -4,7 +4,9 @@
 //! the shaft in one plane (translation along `X_G` or `Y_G`, gravity off), the two together,
 //! and a pure twist of the grip about `Z_G`. For each, the head's twist by the swing-twist
 //! decomposition ([`GripDrivenSample::twist_rad`]) and the elastic torsion coordinate
-//! ([`GripDrivenClub::elastic_twist_rad`]).
+//! ([`GripDrivenClub::elastic_twist_rad`]), and the Ritz bend-twist term
+//! ([`GripDrivenClub::bend_twist_coupling_rad`]) that was missing from its section rotation
+//! before (the cause of the old gap, docs/shaft.md).
 //!
 //! `cargo run -p golfsim --profile test --example grip_twist_study`
 use std::f64::consts::PI;
@@ -167,9 +169,7 @@ fn main() {
         let c = run(traj.clone(), end, g, ShaftModel::chain(20));
         let r = run(traj, end, g, ShaftModel::ritz(RitzCounts::uniform(3)));
         println!(
-            "  Ritz with the head twist corrected by +I (about Z_G): max |Ritz - chain| {:.2} % of the chain's twist peak; with -I: {:.2} %; peak |I| {:.3} deg",
-            100.0 * maxdiff(&r, &c, |x| x[2] + x[4]) / peak(&c, 2),
-            100.0 * maxdiff(&r, &c, |x| x[2] - x[4]) / peak(&c, 2),
+            "  Ritz peak |I| = |int w' v'' ds| at the hosel {:.3} deg (in its section rotation)",
             peak(&r, 4).to_degrees()
         );
         let tw = peak(&c, 2);

@@ -279,11 +279,11 @@ impl RitzFlexibleBody {
         for i in 0..nt {
             out.partial_angular[base + ot + i] = a3 * p.torsion[i];
         }
-        for l in 0..nv {
-            out.partial_angular[base + ov + l] -= a3 * cv[l];
+        for (l, g) in cv[..nv].iter().enumerate() {
+            out.partial_angular[base + ov + l] -= a3 * *g;
         }
-        for kw in 0..nw {
-            out.partial_angular[base + ow + kw] -= a3 * cw[kw];
+        for (kw, g) in cw[..nw].iter().enumerate() {
+            out.partial_angular[base + ow + kw] -= a3 * *g;
         }
         let fore_d: f64 = grad[0][..nv]
             .iter()
@@ -338,7 +338,7 @@ impl RitzFlexibleBody {
                 for l in 0..nv {
                     row += eta[ov + l] * p.twist[k][l];
                 }
-                phi = phi - eta[ow + k] * row;
+                phi -= eta[ow + k] * row;
             }
         }
         let rot = DualPose::rotation_about(&[0.0, 0.0, 1.0], vs)
