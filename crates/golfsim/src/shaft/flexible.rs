@@ -144,8 +144,9 @@ impl RitzFlexibleBody {
         }
     }
 
-    /// The same body without foreshortening: the linear floating-frame model that misses the
-    /// geometric stiffening (Kane, Ryan and Banerjee 1987). For comparison only.
+    /// The same body without foreshortening (and without the bend-twist term, the other
+    /// quadratic kinematic term): the linear floating-frame model that misses the geometric
+    /// stiffening (Kane, Ryan and Banerjee 1987). For comparison only.
     pub fn without_foreshortening(mut self) -> Self {
         self.foreshortening = false;
         self
