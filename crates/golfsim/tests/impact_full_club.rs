@@ -197,3 +197,36 @@ fn ritz_u0666_and_chain_40_agree_on_launch_to_0p01_kmh_and_1_rpm() {
         assert!(e.0 < 0.01 && e.1 < 1.0 && e.2 < 1.0, "{e:?}");
     }
 }
+
+/// The full club's energy balance closes when the shaft's strain energy is counted: free grip
+/// (nothing else does work), shaft damping off, u0333 and the rigid shaft. Residual relative to
+/// the kinetic energy before contact.
+#[test]
+fn full_club_energy_balance_with_strain_energy_free_grip_damping_off_closes_to_1e_6() {
+    for shaft in [legendre(3), ShaftModel::Rigid] {
+        let mut club = ClubParams::default();
+        club.shaft.damping_beta_s = 0.0;
+        let head = Clubhead::new(&club.head, "club.head").unwrap();
+        let s = club.shaft.compile().unwrap();
+        let a = ClubAssembly::new(&head, &s, 0.05, shaft).unwrap();
+        let mut impact = ImpactParams::default();
+        impact.full_club.grip = GripCondition::Free;
+        impact.solver.rtol = 1e-9;
+        impact.solver.atol = 1e-11;
+        let m = FullClubImpact::from_assembly(a, &BallParams::default(), &impact, 9.81).unwrap();
+        let (o, _) = run(&m, &Delivery::default());
+        let e = &o.attached.outcome.energy;
+        let rel = e.residual_j().abs() / e.kinetic_before_j;
+        eprintln!(
+            "{shaft:?}: residual {:.3e} J of {:.3} J, strain change {:.4e} J",
+            e.residual_j(),
+            e.kinetic_before_j,
+            e.host_elastic_change_j
+        );
+        assert!(
+            rel < 1e-6,
+            "{shaft:?}: energy residual {:.3e} J = {rel:.2e} of the kinetic energy (limit 1e-6)",
+            e.residual_j()
+        );
+    }
+}

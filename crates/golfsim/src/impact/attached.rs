@@ -474,6 +474,7 @@ impl AttachedImpact {
         mb.kinematics(initial, &mut scratch);
         let v_n_before = self.element.normal_velocity_mps(&scratch.kinematics);
         let energy_before = mb.energy(initial, &mut scratch);
+        let (_, spring_before, _) = self.spring.evaluate(&scratch.kinematics);
         // After.
         let final_state = State {
             t: t_end,
@@ -540,6 +541,10 @@ impl AttachedImpact {
                     cover_damping_j: q[2],
                     gravitational_change_j: energy_after.gravitational_j
                         - energy_before.gravitational_j,
+                    // The engine's elastic energy includes the cover spring (a force element
+                    // of `mb`), counted on its own above.
+                    host_elastic_change_j: (energy_after.elastic_j - energy_before.elastic_j)
+                        - (spring_energy - spring_before),
                 },
                 constraint_drift_m: drift
                     .max(system.inner.drift().max_before_projection.position_m),

@@ -413,15 +413,20 @@ pub struct EnergyBalance {
     pub cover_damping_j: f64,
     /// Change of gravitational potential energy over the contact.
     pub gravitational_change_j: f64,
+    /// Change of the host's elastic energy over the contact (a flexible shaft's strain
+    /// energy, a segment chain's springs; 0 for the free body) [J].
+    pub host_elastic_change_j: f64,
 }
 
 impl EnergyBalance {
-    /// `E_before - E_after - dissipated`, which closes to zero [J].
+    /// `E_before - E_after - dissipated`, which closes to zero [J] when nothing else does
+    /// work (a host's damping, a prescribed grip load and the golfer's torques are not counted).
     pub fn residual_j(&self) -> f64 {
         self.kinetic_before_j
             - self.kinetic_after_j
             - self.cover_spring_after_j
             - self.gravitational_change_j
+            - self.host_elastic_change_j
             - self.hysteresis_j
             - self.friction_j
             - self.cover_damping_j
