@@ -4,7 +4,10 @@
 use golfsim::ode::{
     integrate, EventDirection, Method, OdeSystem, Record, SolverError, SolverOptions, StopReason,
 };
-use nalgebra::DMatrix;
+
+#[path = "common/stiff_problems.rs"]
+mod stiff_problems;
+use stiff_problems::{Blowup, Robertson};
 
 fn implicit(rtol: f64, atol: f64) -> SolverOptions {
     SolverOptions {
@@ -84,39 +87,6 @@ fn global_error_shrinks_at_fourth_order_with_fixed_steps() {
             (13.0..19.0).contains(&ratio),
             "error ratio {ratio} on halving the step {what}: expected about 2^4 = 16 (13..19)"
         );
-    }
-}
-
-/// Robertson's chemical kinetics (HNW II, section IV.10), optionally with its Jacobian.
-struct Robertson {
-    analytic: bool,
-}
-impl OdeSystem for Robertson {
-    fn dimension(&self) -> usize {
-        3
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) {
-        let a = 0.04 * y[0];
-        let b = 1e4 * y[1] * y[2];
-        let c = 3e7 * y[1] * y[1];
-        d[0] = -a + b;
-        d[1] = a - b - c;
-        d[2] = c;
-    }
-    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut DMatrix<f64>) -> bool {
-        if !self.analytic {
-            return false;
-        }
-        j[(0, 0)] = -0.04;
-        j[(0, 1)] = 1e4 * y[2];
-        j[(0, 2)] = 1e4 * y[1];
-        j[(1, 0)] = 0.04;
-        j[(1, 1)] = -1e4 * y[2] - 6e7 * y[1];
-        j[(1, 2)] = -1e4 * y[1];
-        j[(2, 0)] = 0.0;
-        j[(2, 1)] = 6e7 * y[1];
-        j[(2, 2)] = 0.0;
-        true
     }
 }
 
@@ -300,16 +270,6 @@ fn after_step_is_called_once_per_accepted_step_and_its_projection_is_kept() {
         "radius {r} after projection: expected 1 to 1e-15"
     );
     assert!((sol.y[0] - 3f64.sin()).abs() < 1e-5, "x(3) = {}", sol.y[0]);
-}
-
-struct Blowup;
-impl OdeSystem for Blowup {
-    fn dimension(&self) -> usize {
-        1
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
-        dydt[0] = y[0] * y[0];
-    }
 }
 
 #[test]

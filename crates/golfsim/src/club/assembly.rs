@@ -108,6 +108,8 @@ pub struct ClubAssembly {
     mount: BeamMount,
     rigid: RigidClub,
     ritz: Option<Arc<RitzFlexibleBody>>,
+    /// [`ClubAssembly::stiffest_elastic_rate_per_s`], computed once.
+    stiffest_rate_per_s: f64,
 }
 
 impl std::fmt::Debug for ClubAssembly {
@@ -117,6 +119,31 @@ impl std::fmt::Debug for ClubAssembly {
             .field("mount", &self.mount)
             .field("mass_kg", &self.rigid.mass_kg)
             .finish()
+    }
+}
+
+/// The stiffest elastic rate of a shaft model (see
+/// [`ClubAssembly::stiffest_elastic_rate_per_s`]).
+fn stiffest_rate_per_s(model: ShaftModel, ritz: Option<&RitzFlexibleBody>) -> f64 {
+    match (model, ritz) {
+        (_, Some(body)) => {
+            let tip = crate::shaft::TipBody::default_driver_head();
+            let modes = crate::shaft::ratings::modes(body.beam(), Some(&tip), None);
+            modes
+                .omega_radps
+                .iter()
+                .zip(&modes.damping_ratio)
+                .map(|(&w, &zeta)| {
+                    if zeta <= 1.0 {
+                        w
+                    } else {
+                        w * (zeta + (zeta * zeta - 1.0).sqrt())
+                    }
+                })
+                .fold(0.0, f64::max)
+        }
+        (ShaftModel::Rigid, None) => 0.0,
+        (_, None) => f64::INFINITY,
     }
 }
 
@@ -252,6 +279,7 @@ impl ClubAssembly {
             model,
             mount,
             rigid: rigid_club(head, shaft, grip_from_butt_m),
+            stiffest_rate_per_s: stiffest_rate_per_s(model, ritz.as_deref()),
             ritz,
         })
     }
@@ -292,30 +320,7 @@ impl ClubAssembly {
     /// `beta omega^2`. Default shaft: `u0111` 236 1/s (not stiff), `u0222` 5.3e5, `u0333`
     /// 1.6e6 (the second torsion mode is overdamped).
     pub fn stiffest_elastic_rate_per_s(&self) -> f64 {
-        match &self.ritz {
-            Some(body) => {
-                let beam = body.beam();
-                let tip = crate::shaft::TipBody::default_driver_head();
-                let modes = crate::shaft::ratings::modes(beam, Some(&tip), None);
-                let beta = beam.damping_beta_s();
-                modes
-                    .omega_radps
-                    .iter()
-                    .map(|&w| {
-                        let zeta = 0.5 * beta * w;
-                        if zeta <= 1.0 {
-                            w
-                        } else {
-                            w * (zeta + (zeta * zeta - 1.0).sqrt())
-                        }
-                    })
-                    .fold(0.0, f64::max)
-            }
-            None => match self.model {
-                ShaftModel::Rigid => 0.0,
-                _ => f64::INFINITY,
-            },
-        }
+        self.stiffest_rate_per_s
     }
 
     /// Head CG frame (CG, axes of `H`) in the beam-axes frame at the hosel entry `K`:

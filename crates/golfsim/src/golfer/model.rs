@@ -262,11 +262,7 @@ impl GolferModel {
             )?),
             None => None,
         };
-        let mut model = Self::build(params, head, rigid, assembly.as_ref(), h_p)?;
-        model.stiffest_elastic_rate_per_s = assembly
-            .as_ref()
-            .map_or(0.0, ClubAssembly::stiffest_elastic_rate_per_s);
-        Ok(model)
+        Self::build(params, head, rigid, assembly.as_ref(), h_p)
     }
 
     fn build(
@@ -457,7 +453,8 @@ impl GolferModel {
             bodies,
             dofs,
             universal,
-            stiffest_elastic_rate_per_s: 0.0,
+            stiffest_elastic_rate_per_s: assembly
+                .map_or(0.0, ClubAssembly::stiffest_elastic_rate_per_s),
             geometry: GolferGeometry {
                 hip_W: hip,
                 lumbar_W,

@@ -212,8 +212,6 @@ pub struct FlexibleTerms {
     pub(crate) n_el: usize,
     pub(crate) n_att: usize,
     kin: PoseKinematics,
-    rot: Vec<Matrix3<f64>>,
-    pos: Vec<Vector3<f64>>,
     /// Partial velocities, `(n_el + n_att) x n_e`, row-major by pose.
     phi: Vec<Motion>,
     /// `phi eta'` per pose.
@@ -284,8 +282,6 @@ impl FlexibleTerms {
             n_el,
             n_att,
             kin: PoseKinematics::new(body),
-            rot: vec![Matrix3::identity(); np],
-            pos: vec![Vector3::zeros(); np],
             phi: vec![Motion::zero(); np * n_e],
             vel_rel: vec![Motion::zero(); np],
             phidot: vec![Motion::zero(); np],
@@ -345,8 +341,6 @@ impl FlexibleTerms {
         let kin = &self.kin;
         for k in 0..np {
             let p = kin.position[k];
-            self.rot[k] = kin.rotation[k];
-            self.pos[k] = p;
             for j in 0..n_e {
                 let w = kin.partial_angular[k * n_e + j];
                 self.phi[k * n_e + j] =
@@ -367,10 +361,10 @@ impl FlexibleTerms {
         }
         let elements = body.mass_elements();
         for (k, e) in elements.iter().enumerate() {
-            let r = &self.rot[k];
+            let r = &self.kin.rotation[k];
             let ik = Inertia::from_com(
                 e.mass_kg,
-                &self.pos[k],
+                &self.kin.position[k],
                 &(r * e.inertia_kgm2 * r.transpose()),
             );
             self.element_inertia[k] = ik;
@@ -401,7 +395,8 @@ impl FlexibleTerms {
         }
         for a in 0..self.n_att {
             let k = n_el + a;
-            self.attachment_transform[a] = Transform::from_pose(&self.rot[k], &self.pos[k]);
+            self.attachment_transform[a] =
+                Transform::from_pose(&self.kin.rotation[k], &self.kin.position[k]);
             self.attachment_bias[a] = self.phidot[k] + v_frame.cross_motion(&self.vel_rel[k]);
         }
         body.generalized_forces(eta, eta_dot, &mut self.applied);

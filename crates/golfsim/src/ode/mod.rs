@@ -53,8 +53,8 @@ pub const STIFF_RATE_PER_S: f64 = 2000.0;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MethodChoice {
-    /// Dormand-Prince 5(4) unless the shaft is stiff (rate above [`STIFF_RATE_PER_S`]), then
-    /// SDIRK4.
+    /// Dormand-Prince 5(4) unless the system's fastest rate is above [`STIFF_RATE_PER_S`],
+    /// then SDIRK4.
     #[default]
     Auto,
     /// Always the explicit Dormand-Prince 5(4).
@@ -64,7 +64,7 @@ pub enum MethodChoice {
 }
 
 impl MethodChoice {
-    /// The method for a shaft whose stiffest elastic rate is `rate_per_s`.
+    /// The method for a system whose fastest rate `|lambda|` is `rate_per_s` [1/s].
     pub fn resolve(self, rate_per_s: f64) -> Method {
         match self {
             MethodChoice::DormandPrince45 => Method::DormandPrince45,
@@ -649,45 +649,13 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     // FSAL: the last stage k[6] is f at the new point.
     let mut trace = Trace::new(options.record, Work::fill_dense, 6, t, &w.y);
 
-    system.rhs(t, &w.y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
-    if !all_finite(&w.k[0]) {
-        return Err(SolverError::NonFinite { t, y: w.y.clone() });
-    }
-    if n_events > 0 {
-        system.events(t, &w.y, &mut w.g_old);
-    }
-
     let span = t_end - t0;
-    let mut h = match options.initial_step_s {
-        Some(h) if h > 0.0 => h,
-        _ => initial_step(system, t, options, &mut w, &mut stats),
-    }
-    .min(options.max_step_s)
-    .min(span);
+    let mut h = begin(system, t, span, options, &mut w, &mut stats)?;
     let mut attempts = 0usize;
     let mut last_rejected = false;
 
     loop {
-        attempts += 1;
-        if attempts > options.max_steps {
-            return Err(SolverError::MaxSteps {
-                t,
-                max_steps: options.max_steps,
-                y: w.y.clone(),
-            });
-        }
-        if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-            return Err(SolverError::StepSizeTooSmall {
-                t,
-                step_s: h,
-                y: w.y.clone(),
-            });
-        }
-        let last_step = t + h >= t_end - 1e-14 * span;
-        if last_step {
-            h = t_end - t;
-        }
+        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
         let error = step(system, t, h, &mut w, options, &mut stats);
         if !(error.is_finite()) {
             // A non-finite trial state: shrink hard, and fail if it persists at tiny steps.
@@ -796,6 +764,67 @@ fn step<S: OdeSystem + ?Sized>(
 }
 
 /// Hairer's initial step heuristic (HNW I, II.4).
+/// The start shared by the explicit and the SDIRK stepper: `f` at `(t, y)` into `k[0]`
+/// (non-finite is an error), the events' initial values, and the first step size
+/// (`options.initial_step_s` or the Hairer-Wanner heuristic), capped by the largest step and
+/// the span.
+fn begin<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t: f64,
+    span: f64,
+    options: &SolverOptions,
+    w: &mut Work,
+    stats: &mut SolverStats,
+) -> Result<f64, SolverError> {
+    system.rhs(t, &w.y, &mut w.k[0]);
+    stats.rhs_evaluations += 1;
+    if !all_finite(&w.k[0]) {
+        return Err(SolverError::NonFinite { t, y: w.y.clone() });
+    }
+    if system.event_count() > 0 {
+        system.events(t, &w.y, &mut w.g_old);
+    }
+    let h = match options.initial_step_s {
+        Some(h) if h > 0.0 => h,
+        _ => initial_step(system, t, options, w, stats),
+    };
+    Ok(h.min(options.max_step_s).min(span))
+}
+
+/// The checks before every step attempt, shared by the steppers: counts the attempt, fails
+/// past `options.max_steps` or when `h` has shrunk to rounding level at `t`, and clamps the
+/// step to end exactly at `t_end`. Returns whether this is the last step.
+fn guard_step(
+    attempts: &mut usize,
+    t: f64,
+    h: &mut f64,
+    t_end: f64,
+    span: f64,
+    options: &SolverOptions,
+    y: &[f64],
+) -> Result<bool, SolverError> {
+    *attempts += 1;
+    if *attempts > options.max_steps {
+        return Err(SolverError::MaxSteps {
+            t,
+            max_steps: options.max_steps,
+            y: y.to_vec(),
+        });
+    }
+    if *h < 16.0 * f64::EPSILON * t.abs().max(span) {
+        return Err(SolverError::StepSizeTooSmall {
+            t,
+            step_s: *h,
+            y: y.to_vec(),
+        });
+    }
+    let last_step = t + *h >= t_end - 1e-14 * span;
+    if last_step {
+        *h = t_end - t;
+    }
+    Ok(last_step)
+}
+
 fn initial_step<S: OdeSystem + ?Sized>(
     system: &mut S,
     t: f64,

@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, initial_step, lu, Accepted, OdeSystem, Solution, SolverError, SolverOptions,
-    SolverStats, Trace, Work,
+    all_finite, guard_step, initial_step, lu, Accepted, OdeSystem, Solution, SolverError,
+    SolverOptions, SolverStats, Trace, Work,
 };
 
 /// Number of stages.
@@ -413,25 +413,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let mut prepared = false;
 
     loop {
-        attempts += 1;
-        if attempts > options.max_steps {
-            return Err(SolverError::MaxSteps {
-                t,
-                max_steps: options.max_steps,
-                y: w.y.clone(),
-            });
-        }
-        if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-            return Err(SolverError::StepSizeTooSmall {
-                t,
-                step_s: h,
-                y: w.y.clone(),
-            });
-        }
-        let last_step = t + h >= t_end - 1e-14 * span;
-        if last_step {
-            h = t_end - t;
-        }
+        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
         if !prepared || last_rejected {
             if !lin.prepare(system, t, &w.y, last_rejected, &mut stats) {
                 return Err(SolverError::NonFinite { t, y: w.y.clone() });

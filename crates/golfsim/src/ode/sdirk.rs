@@ -22,7 +22,7 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, initial_step, lu, Accepted, OdeSystem, Solution, SolverError, SolverOptions,
+    all_finite, begin, guard_step, lu, Accepted, OdeSystem, Solution, SolverError, SolverOptions,
     SolverStats, Trace, Work,
 };
 
@@ -312,45 +312,13 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     // Stiffly accurate: the last stage's derivative k[STAGES] is f at the new point.
     let mut trace = Trace::new(options.record, fill_hermite, STAGES, t, &w.y);
 
-    system.rhs(t, &w.y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
-    if !all_finite(&w.k[0]) {
-        return Err(SolverError::NonFinite { t, y: w.y.clone() });
-    }
-    if n_events > 0 {
-        system.events(t, &w.y, &mut w.g_old);
-    }
-
     let span = t_end - t0;
-    let mut h = match options.initial_step_s {
-        Some(h) if h > 0.0 => h,
-        _ => initial_step(system, t, options, &mut w, &mut stats),
-    }
-    .min(options.max_step_s)
-    .min(span);
+    let mut h = begin(system, t, span, options, &mut w, &mut stats)?;
     let mut attempts = 0usize;
     let mut last_rejected = false;
 
     loop {
-        attempts += 1;
-        if attempts > options.max_steps {
-            return Err(SolverError::MaxSteps {
-                t,
-                max_steps: options.max_steps,
-                y: w.y.clone(),
-            });
-        }
-        if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-            return Err(SolverError::StepSizeTooSmall {
-                t,
-                step_s: h,
-                y: w.y.clone(),
-            });
-        }
-        let last_step = t + h >= t_end - 1e-14 * span;
-        if last_step {
-            h = t_end - t;
-        }
+        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
         if (im.jac_stale || !im.jac_valid) && !im.jac_current {
             if !im.evaluate_jacobian(system, t, &w.y, &mut stats) {
                 return Err(SolverError::NonFinite { t, y: w.y.clone() });
