@@ -311,3 +311,63 @@ fn redundant_torso_loop_rank_2_of_3_matches_its_non_redundant_twin_1e_8_over_2_s
     // "Runs as well": no more than twice the twin's steps.
     assert!(sol_loop.stats.accepted_steps <= 2 * sol_twin.stats.accepted_steps.max(1));
 }
+
+/// The constraint solve's two paths (the pivoted Cholesky factor with the minimum-norm
+/// correction, the default; the pseudo-inverse from a Jacobi eigen-decomposition, the
+/// reference) on the golfer's own model: 8 coordinates, the torso loop's three equations of
+/// rank two, at random configurations and rates projected onto the loop.
+#[test]
+fn pivoted_cholesky_and_pseudo_inverse_give_the_same_accelerations_and_multipliers_1e_12() {
+    use golfsim::club::ClubParams;
+    use golfsim::golfer::model::GolferModel;
+    use golfsim::golfer::{GolferParams, SwingTimings};
+    use rand::{Rng, SeedableRng};
+    let golfer = GolferModel::new(
+        &GolferParams::default(),
+        &ClubParams::default(),
+        SwingTimings::default().h_p,
+    )
+    .unwrap();
+    let mb = &golfer.multibody;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let (mut fast, mut reference) = (mb.scratch(), mb.scratch());
+    reference.set_reference_constraint_solver(true);
+    let mut worst_vdot = 0.0f64;
+    let mut worst_lambda = 0.0f64;
+    for _ in 0..50 {
+        let mut st = mb.state();
+        for x in st.q.iter_mut() {
+            *x += rng.gen_range(-0.8..0.8);
+        }
+        for x in st.v.iter_mut() {
+            *x = rng.gen_range(-10.0..10.0);
+        }
+        // On the constraint manifold (position and velocity), where the redundant row's
+        // acceleration equation is consistent with the others: off it no multiplier meets
+        // all three rows, and the two paths resolve the inconsistency differently (least
+        // squares against the pivoted rows exactly).
+        mb.project(&mut st, &mut fast).unwrap();
+        let a = mb
+            .forward_dynamics(&st, &Inputs::default(), &mut fast)
+            .unwrap()
+            .clone();
+        let b = mb
+            .forward_dynamics(&st, &Inputs::default(), &mut reference)
+            .unwrap()
+            .clone();
+        assert_eq!(fast.constraint_rank(), 2, "torso loop: rank 2 of 3");
+        assert_eq!(reference.constraint_rank(), 2, "torso loop: rank 2 of 3");
+        worst_vdot = worst_vdot.max((&a - &b).amax() / b.amax().max(1.0));
+        let (la, lb) = (fast.multipliers(), reference.multipliers());
+        worst_lambda = worst_lambda.max((la - lb).amax() / lb.amax().max(1.0));
+    }
+    eprintln!("golfer loop: vdot {worst_vdot:.2e}, multipliers {worst_lambda:.2e} (relative)");
+    assert!(
+        worst_vdot < 1e-12,
+        "accelerations differ by {worst_vdot:e} relative (limit 1e-12)"
+    );
+    assert!(
+        worst_lambda < 1e-12,
+        "multipliers differ by {worst_lambda:e} relative (limit 1e-12: both minimum norm)"
+    );
+}

@@ -230,7 +230,14 @@ fn onset(x_s: f64, tau_s: f64, n: f64) -> f64 {
     if x_s <= 0.0 {
         0.0
     } else {
-        (-(-x_s / tau_s).exp_m1()).powf(n)
+        let base = -(-x_s / tau_s).exp_m1();
+        // An integer exponent (the default 3) by multiplication: the same value to an ulp
+        // or two, about a tenth of the cost of `powf` (called 24 times an evaluation).
+        if n.fract() == 0.0 && (1.0..=16.0).contains(&n) {
+            base.powi(n as i32)
+        } else {
+            base.powf(n)
+        }
     }
 }
 

@@ -8,7 +8,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 use super::flexible::FlexibleTerms;
 use super::forces::{ForceContext, ForceElement, ForceOutput};
 use super::linalg::{
-    ltl_factor, ltl_in_place, ltl_solve_in_place, pseudo_inverse_solve, symmetric_eigen_in_place,
+    ltl_factor, ltl_in_place, ltl_solve_in_place, ltl_solve_l_in_place, ltl_solve_lt_in_place,
+    pivoted_cholesky_in_place, pivoted_cholesky_min_norm_solve, pseudo_inverse_solve,
+    symmetric_eigen_in_place,
 };
 use super::model::{JointModel, Multibody};
 use super::spatial::{Force, Inertia, Motion, Transform};
@@ -136,14 +138,24 @@ pub struct Scratch {
     jdot_v: DVector<f64>,
     residual: DVector<f64>,
     residual_rate: DVector<f64>,
-    minv_jt: DMatrix<f64>,
+    /// `Y = L^-T J^T` (`M = L^T L`), so that `J M^-1 J^T = Y^T Y` and `M^-1 J^T = L^-1 Y`.
+    lt_jt: DMatrix<f64>,
     delassus: DMatrix<f64>,
+    /// The pivoted Cholesky factor of `J M^-1 J^T`, its pivot order and rank.
+    delassus_factor: DMatrix<f64>,
+    delassus_perm: Vec<usize>,
+    delassus_rank: usize,
+    /// Whether the pivoted factor is used (else the eigen-decomposition: more than three
+    /// dependent rows).
+    delassus_cholesky: bool,
+    pivot_work: Vec<f64>,
     eigenvectors: DMatrix<f64>,
     eigenvalues: DVector<f64>,
     multipliers: DVector<f64>,
     rhs_m: DVector<f64>,
     work_m: DVector<f64>,
     rank: usize,
+    force_eigen: bool,
     // ABA.
     aba_inertia: Vec<Matrix6<f64>>,
     aba_bias: Vec<Vector6<f64>>,
@@ -250,14 +262,20 @@ impl Multibody {
             jdot_v: DVector::zeros(m),
             residual: DVector::zeros(m),
             residual_rate: DVector::zeros(m),
-            minv_jt: DMatrix::zeros(nv, m),
+            lt_jt: DMatrix::zeros(nv, m),
             delassus: DMatrix::zeros(m, m),
+            delassus_factor: DMatrix::zeros(m, m),
+            delassus_perm: vec![0; m],
+            delassus_rank: 0,
+            delassus_cholesky: false,
+            pivot_work: vec![0.0; 4 * m],
             eigenvectors: DMatrix::zeros(m, m),
             eigenvalues: DVector::zeros(m),
             multipliers: DVector::zeros(m),
             rhs_m: DVector::zeros(m),
             work_m: DVector::zeros(m),
             rank: 0,
+            force_eigen: false,
             aba_inertia: vec![Matrix6::zeros(); n],
             aba_bias: vec![Vector6::zeros(); n],
             aba_u: vec![Matrix6::zeros(); n],
@@ -871,8 +889,16 @@ impl Multibody {
         ltl_solve_in_place(&scratch.cholesky, &self.mass_tree.parent, x);
     }
 
-    /// `Y = M^-1 J^T`, `A = J Y`, its eigen-decomposition. Needs the factored mass matrix and
-    /// constraint terms.
+    /// `Y = L^-T J^T` (half solves, `M = L^T L`), `A = J M^-1 J^T = Y^T Y`, and its factor:
+    /// Cholesky with diagonal pivoting, which finds the rank of redundant rows (the torso
+    /// loop's three equations have rank two) where the pivots fall to round-off. Needs the
+    /// factored mass matrix and the constraint terms.
+    ///
+    /// A pivot counts when it exceeds `rank_tolerance` times the largest diagonal entry of
+    /// `A` (the role the eigenvalues had in the pseudo-inverse). The multipliers are the
+    /// minimum-norm solution, as the pseudo-inverse's (test
+    /// `pivoted_cholesky_and_pseudo_inverse_give_the_same_multipliers_1e_12` on the golfer's
+    /// loop). More than three dependent rows go to the eigen-decomposition (the pseudo-inverse).
     fn constraint_matrices(&self, s: &mut Scratch) {
         let m = self.constraint_rows();
         let nv = self.nv;
@@ -880,49 +906,75 @@ impl Multibody {
             for c in 0..nv {
                 s.work_nv[c] = s.jacobian[(r, c)];
             }
-            ltl_solve_in_place(
+            ltl_solve_lt_in_place(
                 &s.cholesky,
                 &self.mass_tree.parent,
                 s.work_nv.as_mut_slice(),
             );
             for c in 0..nv {
-                s.minv_jt[(c, r)] = s.work_nv[c];
+                s.lt_jt[(c, r)] = s.work_nv[c];
             }
         }
+        let mut max_diag = 0.0f64;
         for r in 0..m {
-            for c in 0..m {
-                let mut sum = 0.0;
-                for k in 0..nv {
-                    sum += s.jacobian[(r, k)] * s.minv_jt[(k, c)];
-                }
-                s.delassus[(r, c)] = sum;
-            }
-        }
-        // Symmetrise against round-off before the Jacobi sweeps.
-        for r in 0..m {
-            for c in r + 1..m {
-                let a = 0.5 * (s.delassus[(r, c)] + s.delassus[(c, r)]);
+            for c in 0..=r {
+                let (yr, yc) = (s.lt_jt.column(r), s.lt_jt.column(c));
+                let a = yr.dot(&yc);
                 s.delassus[(r, c)] = a;
                 s.delassus[(c, r)] = a;
             }
+            max_diag = max_diag.max(s.delassus[(r, r)]);
         }
-        symmetric_eigen_in_place(&mut s.delassus, m, &mut s.eigenvalues, &mut s.eigenvectors);
+        s.delassus_factor.copy_from(&s.delassus);
+        let floor = self.options.rank_tolerance * max_diag;
+        s.delassus_rank =
+            pivoted_cholesky_in_place(&mut s.delassus_factor, m, floor, &mut s.delassus_perm);
+        s.delassus_cholesky = m - s.delassus_rank <= 3 && !s.force_eigen;
+        if !s.delassus_cholesky {
+            symmetric_eigen_in_place(&mut s.delassus, m, &mut s.eigenvalues, &mut s.eigenvectors);
+        }
     }
 
-    /// Solve `A lambda = rhs_m` by pseudo-inverse into `multipliers`; returns the rank.
+    /// Solve `A lambda = rhs_m` into `multipliers` (minimum norm for dependent rows); returns
+    /// the rank.
     fn solve_multipliers(&self, s: &mut Scratch) -> usize {
         let m = self.constraint_rows();
-        let rank = pseudo_inverse_solve(
-            &s.eigenvalues,
-            &s.eigenvectors,
-            m,
-            self.options.rank_tolerance,
-            s.rhs_m.as_slice(),
-            s.multipliers.as_mut_slice(),
-            s.work_m.as_mut_slice(),
-        );
+        let rank = if s.delassus_cholesky {
+            pivoted_cholesky_min_norm_solve(
+                &s.delassus_factor,
+                m,
+                s.delassus_rank,
+                &s.delassus_perm,
+                s.rhs_m.as_slice(),
+                s.multipliers.as_mut_slice(),
+                &mut s.pivot_work,
+            );
+            s.delassus_rank
+        } else {
+            pseudo_inverse_solve(
+                &s.eigenvalues,
+                &s.eigenvectors,
+                m,
+                self.options.rank_tolerance,
+                s.rhs_m.as_slice(),
+                s.multipliers.as_mut_slice(),
+                s.work_m.as_mut_slice(),
+            )
+        };
         s.rank = rank;
         rank
+    }
+
+    /// `out <- Y multipliers` (`Y = L^-T J^T`, so `L^-1 out = M^-1 J^T lambda`).
+    fn lt_jt_times_multipliers(&self, s: &Scratch, out: &mut [f64]) {
+        let m = self.constraint_rows();
+        for (c, o) in out.iter_mut().enumerate().take(self.nv) {
+            let mut sum = 0.0;
+            for r in 0..m {
+                sum += s.lt_jt[(c, r)] * s.multipliers[r];
+            }
+            *o = sum;
+        }
     }
 
     /// Forward dynamics: the accelerations `vdot` for `state` and `inputs`, with loop
@@ -946,7 +998,9 @@ impl Multibody {
             s.vdot[i] = applied + s.element_forces[i] - s.tau[i];
         }
         s.bias_forces.copy_from(&s.tau);
-        ltl_solve_in_place(&s.cholesky, &self.mass_tree.parent, s.vdot.as_mut_slice());
+        // vdot = M^-1 (f + J^T lambda) = L^-1 (z + Y lambda) with z = L^-T f, Y = L^-T J^T:
+        // the tree acceleration's J vdot_0 = J L^-1 z = Y^T z needs no second half solve.
+        ltl_solve_lt_in_place(&s.cholesky, &self.mass_tree.parent, s.vdot.as_mut_slice());
         let m = self.constraint_rows();
         if m > 0 {
             self.constraint_terms(state, s);
@@ -956,21 +1010,16 @@ impl Multibody {
                 None => (0.0, 0.0),
             };
             for r in 0..m {
-                let mut jv = 0.0;
-                for c in 0..self.nv {
-                    jv += s.jacobian[(r, c)] * s.vdot[c];
-                }
+                let jv = s.lt_jt.column(r).dot(&s.vdot);
                 s.rhs_m[r] = -s.jdot_v[r] - kd * s.residual_rate[r] - kp * s.residual[r] - jv;
             }
             self.solve_multipliers(s);
-            for c in 0..self.nv {
-                let mut sum = 0.0;
-                for r in 0..m {
-                    sum += s.minv_jt[(c, r)] * s.multipliers[r];
-                }
-                s.vdot[c] += sum;
-            }
+            let mut w = std::mem::replace(&mut s.work_nv, DVector::zeros(0));
+            self.lt_jt_times_multipliers(s, w.as_mut_slice());
+            s.vdot += &w;
+            s.work_nv = w;
         }
+        ltl_solve_l_in_place(&s.cholesky, &self.mass_tree.parent, s.vdot.as_mut_slice());
         Ok(&s.vdot)
     }
 
@@ -1201,13 +1250,12 @@ impl Multibody {
                     scratch.rhs_m[r] = -scratch.residual[r];
                 }
                 self.solve_multipliers(scratch);
-                for c in 0..self.nv {
-                    let mut sum = 0.0;
-                    for r in 0..m {
-                        sum += scratch.minv_jt[(c, r)] * scratch.multipliers[r];
-                    }
-                    delta[c] = sum;
-                }
+                self.lt_jt_times_multipliers(scratch, delta.as_mut_slice());
+                ltl_solve_l_in_place(
+                    &scratch.cholesky,
+                    &self.mass_tree.parent,
+                    delta.as_mut_slice(),
+                );
                 self.integrate_configuration_in_place(&mut state.q, &delta);
                 changed = true;
             }
@@ -1222,13 +1270,13 @@ impl Multibody {
                     scratch.rhs_m[r] = -scratch.residual_rate[r];
                 }
                 self.solve_multipliers(scratch);
-                for c in 0..self.nv {
-                    let mut sum = 0.0;
-                    for r in 0..m {
-                        sum += scratch.minv_jt[(c, r)] * scratch.multipliers[r];
-                    }
-                    state.v[c] += sum;
-                }
+                self.lt_jt_times_multipliers(scratch, delta.as_mut_slice());
+                ltl_solve_l_in_place(
+                    &scratch.cholesky,
+                    &self.mass_tree.parent,
+                    delta.as_mut_slice(),
+                );
+                state.v += &delta;
                 changed = true;
             }
             Ok(())
@@ -1398,6 +1446,13 @@ impl Scratch {
     /// Rank of the constraint equations found by the last solve.
     pub fn constraint_rank(&self) -> usize {
         self.rank
+    }
+    /// Solve the constraint equations by the reference path, the pseudo-inverse from a
+    /// Jacobi eigen-decomposition of `J M^-1 J^T`, instead of the pivoted Cholesky factor
+    /// (default `false`). For verification: the two give the same accelerations and
+    /// multipliers to round-off (tests/multibody_loops.rs).
+    pub fn set_reference_constraint_solver(&mut self, on: bool) {
+        self.force_eigen = on;
     }
     /// The bias forces `h = C v + G - Q_spatial` of the last forward dynamics.
     pub fn bias_forces(&self) -> &DVector<f64> {

@@ -1,6 +1,8 @@
-//! Small allocation-free dense linear algebra on preallocated nalgebra storage: an in-place
-//! Cholesky factorisation and a cyclic Jacobi eigen-solver for the pseudo-inverse of the
-//! (possibly rank-deficient) constraint matrix `J M^-1 J^T`.
+//! Small allocation-free dense linear algebra on preallocated nalgebra storage: the mass
+//! matrix's sparse `L^T L` factorisation and its half solves, a Cholesky factorisation with
+//! diagonal pivoting and a minimum-norm solve for the (possibly rank-deficient) constraint
+//! matrix `J M^-1 J^T`, and a cyclic Jacobi eigen-solver for its pseudo-inverse (the
+//! reference, and the path for more than three dependent rows).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -165,12 +167,23 @@ fn ltl_factor_coordinates(
 }
 
 /// Solve `L^T L x = b` in place (`x` holds `b` on entry), with `l` from [`ltl_factor`] and
-/// the same parent array (Featherstone 2008, Table 6.4).
+/// the same parent array (Featherstone 2008, Table 6.4): [`ltl_solve_lt_in_place`] then
+/// [`ltl_solve_l_in_place`].
 pub fn ltl_solve_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
-    let n = x.len();
+    ltl_solve_lt_in_place(l, parent, x);
+    ltl_solve_l_in_place(l, parent, x);
+}
+
+/// `x <- L^-T x` (the first half of [`ltl_solve_in_place`]: `M^-1 = L^-1 L^-T`). Zero
+/// entries are skipped (exactly: they change nothing), so a right-hand side that lives on
+/// one branch of the tree (a loop constraint's row) only touches that branch.
+pub fn ltl_solve_lt_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
     let ld = l.nrows();
     let h = l.as_slice();
-    for i in (0..n).rev() {
+    for i in (0..x.len()).rev() {
+        if x[i] == 0.0 {
+            continue;
+        }
         let xi = x[i] / h[i + i * ld];
         x[i] = xi;
         let mut j = parent[i];
@@ -179,7 +192,13 @@ pub fn ltl_solve_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
             j = parent[j];
         }
     }
-    for i in 0..n {
+}
+
+/// `x <- L^-1 x` (the second half of [`ltl_solve_in_place`]).
+pub fn ltl_solve_l_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+    let ld = l.nrows();
+    let h = l.as_slice();
+    for i in 0..x.len() {
         let mut s = x[i];
         let mut j = parent[i];
         while j != NO_PARENT {
@@ -188,6 +207,186 @@ pub fn ltl_solve_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
         }
         x[i] = s / h[i + i * ld];
     }
+}
+
+/// Cholesky factorisation with diagonal pivoting of the symmetric positive semidefinite
+/// leading `n x n` block of `a` (overwritten): `P^T A P = L L^T` on the first `r` columns,
+/// `perm[k]` the row of `A` in position `k`. Stops when every remaining diagonal entry of the
+/// Schur complement is at most `floor`; returns the rank `r` so found (Golub & Van Loan,
+/// *Matrix Computations*, 4th ed., 2013, Algorithm 4.2.4, outer-product form). Column `k < r`
+/// holds `L` below and on the diagonal; the trailing block `r..n` holds the Schur complement
+/// `A22 - L21 L21^T` (both triangles).
+pub fn pivoted_cholesky_in_place(
+    a: &mut DMatrix<f64>,
+    n: usize,
+    floor: f64,
+    perm: &mut [usize],
+) -> usize {
+    for (k, p) in perm.iter_mut().enumerate().take(n) {
+        *p = k;
+    }
+    for k in 0..n {
+        let mut p = k;
+        for j in k + 1..n {
+            if a[(j, j)] > a[(p, p)] {
+                p = j;
+            }
+        }
+        let d = a[(p, p)];
+        if d.is_nan() || d <= floor {
+            return k;
+        }
+        if p != k {
+            perm.swap(k, p);
+            // Rows of the finished columns of L, then the trailing block's rows and columns.
+            for c in 0..k {
+                a.swap((k, c), (p, c));
+            }
+            for c in k..n {
+                a.swap((k, c), (p, c));
+            }
+            for r in 0..n {
+                if r >= k {
+                    a.swap((r, k), (r, p));
+                }
+            }
+        }
+        let d = a[(k, k)].sqrt();
+        a[(k, k)] = d;
+        for i in k + 1..n {
+            a[(i, k)] /= d;
+        }
+        for j in k + 1..n {
+            let ljk = a[(j, k)];
+            for i in j..n {
+                let v = a[(i, j)] - a[(i, k)] * ljk;
+                a[(i, j)] = v;
+                a[(j, i)] = v;
+            }
+        }
+    }
+    n
+}
+
+/// The minimum-norm solution `x` of the consistent system `A x = b` from the pivoted factor
+/// of [`pivoted_cholesky_in_place`] of rank `r`: the basic solution on the pivoted rows
+/// (`L11 L11^T x1 = b1`, `x2 = 0`) minus its component in the null space of `A`, spanned by
+/// the columns of `N = [-L11^-T L21^T; I]` (in pivoted order). For `r = n` it is the
+/// ordinary Cholesky solve; it equals the pseudo-inverse solution `A^+ b` whenever `b` is in
+/// the range of `A` (test against [`pseudo_inverse_solve`]). `work` needs `n * (n - r + 1)`
+/// entries; `n - r` up to 3.
+pub fn pivoted_cholesky_min_norm_solve(
+    l: &DMatrix<f64>,
+    n: usize,
+    r: usize,
+    perm: &[usize],
+    b: &[f64],
+    x: &mut [f64],
+    work: &mut [f64],
+) {
+    let (y, nullspace) = work.split_at_mut(n);
+    // Basic solution in pivoted order.
+    for k in 0..n {
+        y[k] = if k < r { b[perm[k]] } else { 0.0 };
+    }
+    forward_backward(l, r, y);
+    let d = n - r;
+    if d > 0 {
+        // Null space columns: N[:, c] = [-L11^-T L21[c, :]^T ; e_c].
+        for c in 0..d {
+            let col = &mut nullspace[c * n..(c + 1) * n];
+            for k in 0..r {
+                col[k] = l[(r + c, k)];
+            }
+            // L11^T z = L21[c, :]^T (backward).
+            for k in (0..r).rev() {
+                let mut s = col[k];
+                for i in k + 1..r {
+                    s -= l[(i, k)] * col[i];
+                }
+                col[k] = s / l[(k, k)];
+            }
+            for v in col[..r].iter_mut() {
+                *v = -*v;
+            }
+            for (j, v) in col[r..].iter_mut().enumerate() {
+                *v = if j == c { 1.0 } else { 0.0 };
+            }
+        }
+        // Project out: y -= N (N^T N)^-1 N^T y, with the (d x d) Gram matrix solved densely.
+        let mut gram = [[0.0f64; 3]; 3];
+        let mut rhs = [0.0f64; 3];
+        for i in 0..d {
+            let ni = &nullspace[i * n..(i + 1) * n];
+            for j in 0..d {
+                let nj = &nullspace[j * n..(j + 1) * n];
+                gram[i][j] = ni.iter().zip(nj).map(|(a, b)| a * b).sum();
+            }
+            rhs[i] = ni.iter().zip(y.iter()).map(|(a, b)| a * b).sum();
+        }
+        let coef = solve_small_spd(&mut gram, &mut rhs, d);
+        for c in 0..d {
+            let col = &nullspace[c * n..(c + 1) * n];
+            for k in 0..n {
+                y[k] -= col[k] * coef[c];
+            }
+        }
+    }
+    for k in 0..n {
+        x[perm[k]] = y[k];
+    }
+}
+
+/// `L11 L11^T y = y` on the leading `r` entries (the factor's first `r` columns).
+fn forward_backward(l: &DMatrix<f64>, r: usize, y: &mut [f64]) {
+    for k in 0..r {
+        let yk = y[k] / l[(k, k)];
+        y[k] = yk;
+        for i in k + 1..r {
+            y[i] -= l[(i, k)] * yk;
+        }
+    }
+    for k in (0..r).rev() {
+        let mut s = y[k];
+        for i in k + 1..r {
+            s -= l[(i, k)] * y[i];
+        }
+        y[k] = s / l[(k, k)];
+    }
+}
+
+/// Solves the symmetric positive definite `d x d` system (`d <= 3`) by Cholesky.
+fn solve_small_spd(a: &mut [[f64; 3]; 3], b: &mut [f64; 3], d: usize) -> [f64; 3] {
+    for j in 0..d {
+        let mut s = a[j][j];
+        for k in 0..j {
+            s -= a[j][k] * a[j][k];
+        }
+        let ljj = s.sqrt();
+        a[j][j] = ljj;
+        for i in j + 1..d {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / ljj;
+        }
+    }
+    for j in 0..d {
+        let mut s = b[j];
+        for k in 0..j {
+            s -= a[j][k] * b[k];
+        }
+        b[j] = s / a[j][j];
+    }
+    for j in (0..d).rev() {
+        let mut s = b[j];
+        for k in j + 1..d {
+            s -= a[k][j] * b[k];
+        }
+        b[j] = s / a[j][j];
+    }
+    *b
 }
 
 /// Eigen-decomposition of the symmetric leading `n x n` block of `a` by cyclic Jacobi
@@ -319,6 +518,53 @@ mod tests {
         assert_eq!(rank, 2);
         let res = &a0 * DVector::from_column_slice(&x) - &rhs;
         assert!(res.norm() < 1e-12, "residual {}", res.norm());
+    }
+
+    #[test]
+    fn pivoted_cholesky_min_norm_equals_the_pseudo_inverse_on_rank_deficient_matrices_1e_11() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for n in 1usize..=6 {
+            for rank in n.saturating_sub(3).max(1)..=n {
+                // A = B B^T with B n x rank, scaled rows (a spread of magnitudes).
+                let b = DMatrix::from_fn(n, rank, |i, _| {
+                    rng.gen_range(-1.0..1.0) * 10f64.powi(i as i32 % 3 - 1)
+                });
+                let a0 = &b * b.transpose();
+                let rhs = &a0 * DVector::from_fn(n, |_, _| rng.gen_range(-1.0..1.0));
+                let mut f = a0.clone();
+                let mut perm = vec![0; n];
+                let max_diag = (0..n).map(|i| a0[(i, i)]).fold(0.0, f64::max);
+                let r = pivoted_cholesky_in_place(&mut f, n, 1e-10 * max_diag, &mut perm);
+                assert_eq!(r, rank, "n {n}: rank found {r}, built {rank}");
+                let mut x = vec![0.0; n];
+                let mut work = vec![0.0; 4 * n];
+                pivoted_cholesky_min_norm_solve(&f, n, r, &perm, rhs.as_slice(), &mut x, &mut work);
+                // The reference: pseudo-inverse from the Jacobi eigen-decomposition.
+                let mut e = a0.clone();
+                let (mut vals, mut vecs) = (DVector::zeros(n), DMatrix::zeros(n, n));
+                symmetric_eigen_in_place(&mut e, n, &mut vals, &mut vecs);
+                let (mut xr, mut w) = (vec![0.0; n], vec![0.0; n]);
+                let rr =
+                    pseudo_inverse_solve(&vals, &vecs, n, 1e-10, rhs.as_slice(), &mut xr, &mut w);
+                assert_eq!(rr, rank);
+                let scale = xr.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let diff = x
+                    .iter()
+                    .zip(&xr)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                assert!(
+                    diff < 1e-11 * scale.max(1.0),
+                    "n {n}, rank {rank}: min-norm solution differs from A^+ b by {diff:e} (1e-11)"
+                );
+                let res = &a0 * DVector::from_column_slice(&x) - &rhs;
+                assert!(
+                    res.amax() < 1e-11 * rhs.amax().max(1.0),
+                    "residual {}",
+                    res.amax()
+                );
+            }
+        }
     }
 
     #[test]
