@@ -1128,9 +1128,9 @@ impl Multibody {
     ) -> Result<&'s [Force], MultibodyError> {
         self.check_state(state)?;
         let s = scratch;
-        // Constraint forces become external forces on the bodies: remember them, since
-        // apply_elements resets external_world.
-        self.kinematics(state, s);
+        // The kinematics of `state` are in `s` from the forward dynamics. Constraint forces
+        // become external forces on the bodies: remember them, since apply_elements resets
+        // external_world.
         self.apply_elements(state, inputs.elements, s);
         if !s.has_external {
             for f in s.external_world.iter_mut() {
@@ -1382,6 +1382,13 @@ impl Multibody {
     /// Kinetic, gravitational and element potential energy at `state`.
     pub fn energy(&self, state: &State, scratch: &mut Scratch) -> Energy {
         self.kinematics(state, scratch);
+        self.energy_at_kinematics(state, scratch)
+    }
+
+    /// [`Self::energy`] with the kinematics of `state` already in `scratch` (after
+    /// [`Self::kinematics`] or [`Self::forward_dynamics`] on the same state): saves the
+    /// kinematics pass, the dearest part for a flexible body.
+    pub fn energy_at_kinematics(&self, state: &State, scratch: &Scratch) -> Energy {
         let mut e = Energy::default();
         for (i, b) in self.bodies.iter().enumerate() {
             let v = &scratch.kinematics.velocity[i];

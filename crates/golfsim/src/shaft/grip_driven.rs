@@ -458,7 +458,7 @@ impl GripDrivenClub {
             twist
         };
         let power = force.dot(&v_W_grip) + torque.dot(&w_W_G);
-        let energy = self.model.energy(state, scratch);
+        let energy = self.model.energy_at_kinematics(state, scratch);
         Ok(GripDrivenSample {
             t_s: state.t,
             lead_m: d_G.x,
