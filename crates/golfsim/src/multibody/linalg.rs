@@ -358,18 +358,12 @@ fn forward_backward(l: &DMatrix<f64>, r: usize, y: &mut [f64]) {
 /// Solves the symmetric positive definite `d x d` system (`d <= 3`) by Cholesky.
 fn solve_small_spd(a: &mut [[f64; 3]; 3], b: &mut [f64; 3], d: usize) -> [f64; 3] {
     for j in 0..d {
-        let mut s = a[j][j];
-        for k in 0..j {
-            s -= a[j][k] * a[j][k];
-        }
-        let ljj = s.sqrt();
+        let row_j = a[j];
+        let ljj = (row_j[j] - row_j[..j].iter().map(|x| x * x).sum::<f64>()).sqrt();
         a[j][j] = ljj;
-        for i in j + 1..d {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
-            }
-            a[i][j] = s / ljj;
+        for row_i in a.iter_mut().take(d).skip(j + 1) {
+            let dot: f64 = row_i[..j].iter().zip(&row_j[..j]).map(|(x, y)| x * y).sum();
+            row_i[j] = (row_i[j] - dot) / ljj;
         }
     }
     for j in 0..d {
