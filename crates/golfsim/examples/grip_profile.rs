@@ -13,9 +13,9 @@ use golfsim::shaft::{RitzCounts, ShaftParams};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let counts = args
-        .get(1)
-        .map_or(RitzCounts::REFERENCE_U0111, |c| RitzCounts::parse(c).expect("uABCD"));
+    let counts = args.get(1).map_or(RitzCounts::REFERENCE_U0111, |c| {
+        RitzCounts::parse(c).expect("uABCD")
+    });
     let repeats: usize = args.get(2).map_or(5, |s| s.parse().expect("repeats"));
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),

@@ -2,7 +2,7 @@
 //! impacts (default 100, the default solver tolerances) and prints the time per impact, the
 //! integrator's work and the launch; with `HIST=1` also every accepted step (time, step, normal
 //! force, the slip speed recovered from the friction law). Instruction counts that hold under
-//! load (`METHOD=ros34pw2` picks another method, `CLUB=rigid` the rigid full club): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
+//! load (`METHOD=ros34pw2` picks another method, `CLUB=rigid` the rigid full club, `CLUB=ritz [COUNTS=uABCD]` the flexible one): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
@@ -43,10 +43,17 @@ fn main() {
         ..defaults
     });
     let d = Delivery::default();
-    if std::env::var("CLUB").as_deref() == Ok("rigid") {
-        // The rigid full club (loaded grip) instead of the free body.
+    let club_kind = std::env::var("CLUB").unwrap_or_default();
+    if club_kind == "rigid" || club_kind == "ritz" {
+        // The full club (loaded grip) instead of the free body: rigid, or the Ritz shaft with
+        // COUNTS=uABCD (default: the full-club default).
         let mut impact = ImpactParams::default();
-        impact.full_club.shaft = golfsim::impact::full_club::FullClubShaft::Rigid;
+        if club_kind == "rigid" {
+            impact.full_club.shaft = golfsim::impact::full_club::FullClubShaft::Rigid;
+        } else if let Ok(c) = std::env::var("COUNTS") {
+            impact.full_club.ritz_coordinates =
+                golfsim::shaft::RitzCounts::parse(&c).expect("COUNTS=uABCD");
+        }
         let club = golfsim::impact::full_club::FullClubImpact::new(
             &golfsim::club::ClubParams::default(),
             &BallParams::default(),
@@ -65,7 +72,15 @@ fn main() {
         }
         let dt = t0.elapsed().as_secs_f64() / n.max(1) as f64;
         let o = last.unwrap().attached.outcome;
-        println!("rigid full club {:.1} us/impact {:?}", dt * 1e6, o.stats);
+        println!(
+            "{club_kind} full club {:.1} us/impact {:?}",
+            dt * 1e6,
+            o.stats
+        );
+        println!(
+            "speed {:.9} m/s back {:.6} side {:.6} rpm contact {:.6e} s",
+            o.launch.ball_speed_mps, o.launch.backspin_rpm, o.launch.sidespin_rpm, o.contact_time_s
+        );
         return;
     }
     let t0 = std::time::Instant::now();

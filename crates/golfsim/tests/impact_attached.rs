@@ -22,10 +22,14 @@ use golfsim::multibody::{
 use golfsim::shaft::RitzCounts;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 
+/// Tight tolerances, Dormand-Prince for rigid and flexible hosts alike.
 fn tight() -> ImpactSolverParams {
     ImpactSolverParams {
         rtol: 1e-10,
         atol: 1e-12,
+        flexible_method: golfsim::ode::Method::DormandPrince45,
+        flexible_rtol: 1e-10,
+        flexible_atol: 1e-12,
         ..ImpactSolverParams::default()
     }
 }

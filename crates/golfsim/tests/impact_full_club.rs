@@ -213,6 +213,9 @@ fn full_club_energy_balance_with_strain_energy_free_grip_damping_off_closes_to_1
         impact.full_club.grip = GripCondition::Free;
         impact.solver.rtol = 1e-9;
         impact.solver.atol = 1e-11;
+        impact.solver.flexible_method = golfsim::ode::Method::DormandPrince45;
+        impact.solver.flexible_rtol = 1e-9;
+        impact.solver.flexible_atol = 1e-11;
         let m = FullClubImpact::from_assembly(a, &BallParams::default(), &impact, 9.81).unwrap();
         let (o, _) = run(&m, &Delivery::default());
         let e = &o.attached.outcome.energy;

@@ -239,3 +239,81 @@ fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
          rpm (criterion 0.01 km/h, 1 rpm)"
     );
 }
+
+/// The flexible full club's default integration (`impact.solver.flexible_*`: ROS34PW2 with
+/// the shaft's elastic damping and the contact in `W`, rtol = atol = 1e-5) against
+/// Dormand-Prince at rtol 1e-8 (stability-limited, hence far more accurate than asked):
+/// within 04-impact.md's criterion (0.01 km/h, 1 rpm), converged (halving the tolerances
+/// moves less than the criterion), and not stability-limited (the overdamped torsion modes of
+/// u0666 hold Dormand-Prince at its default tolerance to about ten times more steps).
+#[test]
+fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in_under_a_fifth_of_the_steps(
+) {
+    use golfsim::club::ClubParams;
+    use golfsim::impact::full_club::FullClubImpact;
+    use golfsim::shaft::RitzCounts;
+    let d = Delivery::default();
+    for counts in [RitzCounts::DEFAULT, RitzCounts::uniform(6)] {
+        let mut impact = ImpactParams::default();
+        impact.full_club.ritz_coordinates = counts;
+        let base = FullClubImpact::new(
+            &ClubParams::default(),
+            &BallParams::default(),
+            &impact,
+            9.81,
+        )
+        .unwrap();
+        let default = ImpactSolverParams::default();
+        assert_eq!(
+            base.attached().integration(),
+            (Method::Ros34pw2, 1e-5, 1e-5),
+            "a flexible shaft takes the flexible_* solver settings"
+        );
+        let run = |solver: ImpactSolverParams| {
+            base.with_solver(solver)
+                .simulate(&d, "d", ImpactRecording::OutcomesOnly)
+                .unwrap()
+                .attached
+                .outcome
+        };
+        let explicit = |rtol: f64, atol: f64| ImpactSolverParams {
+            flexible_method: Method::DormandPrince45,
+            flexible_rtol: rtol,
+            flexible_atol: atol,
+            ..default.clone()
+        };
+        let w = run(default.clone());
+        let half = run(ImpactSolverParams {
+            flexible_rtol: 0.5 * default.flexible_rtol,
+            flexible_atol: 0.5 * default.flexible_atol,
+            ..default.clone()
+        });
+        let reference = run(explicit(1e-8, 1e-10));
+        let (ds, dw) = differences(&w.launch, &reference.launch);
+        let (dsh, dwh) = differences(&w.launch, &half.launch);
+        println!(
+            "{counts:?}: ROS34PW2 {:?}: {ds:.2e} km/h {dw:.2e} rpm from DP45 1e-8 {:?}; \
+             halving moves {dsh:.2e} km/h {dwh:.2e} rpm",
+            w.stats, reference.stats
+        );
+        assert!(
+            ds < 0.01 && dw < 1.0,
+            "{counts:?}: ROS34PW2 differs from DP45 at rtol 1e-8 by {ds:e} km/h, {dw:e} rpm \
+             (criterion 0.01 km/h, 1 rpm)"
+        );
+        assert!(
+            dsh < 0.01 && dwh < 1.0,
+            "{counts:?}: halving the tolerances moves {dsh:e} km/h, {dwh:e} rpm (0.01, 1)"
+        );
+        if counts == RitzCounts::uniform(6) {
+            let dp45 = run(explicit(default.rtol, default.atol));
+            assert!(
+                10 * w.stats.accepted_steps < 2 * dp45.stats.accepted_steps,
+                "u0666: ROS34PW2 {} steps against DP45's {} at its default tolerance: the \
+                 W-method should not be held by the torsion modes (limit a fifth)",
+                w.stats.accepted_steps,
+                dp45.stats.accepted_steps
+            );
+        }
+    }
+}

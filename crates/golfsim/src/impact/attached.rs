@@ -109,6 +109,9 @@ pub struct AttachedImpact {
     hosel: Option<Hosel>,
     host_nq: usize,
     host_nv: usize,
+    /// The flexible bodies' elastic damping for the Rosenbrock-W solver: `(v_offset, C)`
+    /// with `C = -dQ/d eta'` (`n_e x n_e`) of each body's generalised forces.
+    elastic_damping: Vec<(usize, DMatrix<f64>)>,
 }
 
 impl std::fmt::Debug for AttachedImpact {
@@ -266,6 +269,7 @@ impl AttachedImpact {
         };
         multibody.add_force_element(Arc::new(element.clone()));
         multibody.add_force_element(Arc::new(spring.clone()));
+        let elastic_damping = elastic_damping(&multibody);
         Ok(Self {
             head: head.clone(),
             ball: ball_model,
@@ -277,6 +281,7 @@ impl AttachedImpact {
             host_nq: host_model_nq.0,
             host_nv: host_model_nq.1,
             multibody,
+            elastic_damping,
         })
     }
 
@@ -410,6 +415,17 @@ impl AttachedImpact {
         self.simulate_state(&initial, speed, host_elements, recording)
     }
 
+    /// The integration method and tolerances (rtol, atol) this model uses: the solver's
+    /// `flexible_*` ones if the host has flexible bodies, else `method`, `rtol`, `atol`.
+    pub fn integration(&self) -> (ode::Method, f64, f64) {
+        let s = &self.solver;
+        if self.elastic_damping.is_empty() {
+            (s.method, s.rtol, s.atol)
+        } else {
+            (s.flexible_method, s.flexible_rtol, s.flexible_atol)
+        }
+    }
+
     /// Simulates from a whole state at first contact (host and ball); `club_speed_mps` for the
     /// smash factor.
     pub fn simulate_state(
@@ -425,14 +441,15 @@ impl AttachedImpact {
         let mut y0 = vec![0.0; n + QUADRATURES];
         y0[..mb.nq()].copy_from_slice(initial.q.as_slice());
         y0[mb.nq()..n].copy_from_slice(initial.v.as_slice());
+        let (method, rtol, atol) = self.integration();
         let options = SolverOptions {
-            rtol: self.solver.rtol,
-            atol: self.solver.atol,
+            rtol,
+            atol,
             record: match recording {
                 ImpactRecording::OutcomesOnly => Record::Nothing,
                 ImpactRecording::History => Record::Steps,
             },
-            method: self.solver.method,
+            method,
             ..SolverOptions::default()
         };
         // Scale of the problem: the first step from the heuristic is far too large for a
@@ -570,6 +587,34 @@ impl AttachedImpact {
     }
 }
 
+/// `C = -dQ/d eta'` of each flexible body's generalised forces, by unit differences at rest
+/// (exact when the forces are linear in the rates, as the Ritz beam's `-(K eta + beta K eta')`;
+/// otherwise a Jacobian approximation, which a W-method allows). The stiff part of a flexible
+/// club: the overdamped torsion modes relax at about `beta omega^2` (1.6e6 1/s for u0333).
+fn elastic_damping(mb: &Multibody) -> Vec<(usize, DMatrix<f64>)> {
+    mb.bodies()
+        .iter()
+        .filter_map(|b| b.flexible.as_ref())
+        .map(|f| {
+            let n = f.n_e;
+            let eta = vec![0.0; n];
+            let mut rate = vec![0.0; n];
+            let (mut base, mut out) = (vec![0.0; n], vec![0.0; n]);
+            f.model.generalized_forces(&eta, &rate, &mut base);
+            let mut c = DMatrix::zeros(n, n);
+            for j in 0..n {
+                rate[j] = 1.0;
+                f.model.generalized_forces(&eta, &rate, &mut out);
+                rate[j] = 0.0;
+                for i in 0..n {
+                    c[(i, j)] = -(out[i] - base[i]);
+                }
+            }
+            (f.v_offset, c)
+        })
+        .collect()
+}
+
 fn hosel_reaction(
     impact: &AttachedImpact,
     state: &State,
@@ -680,8 +725,25 @@ struct ImpactSystem<'m> {
 /// (Sherman-Morrison-Woodbury): `x_v = b_v + h gamma U (I - h gamma D A)^-1 D G b_v` with
 /// `U = M^-1 G^T` and `A = G U` (the contact's inverse effective mass), so a step needs
 /// three solves with the factorised mass matrix and 3 x 3 algebra, no n x n matrix.
+///
+/// With flexible bodies the stiff part also holds their elastic damping, `-M^-1 C` on the
+/// elastic rates (`C` of [`elastic_damping`], constant): then `W = M^-1 (M + h gamma S)` with
+/// `S = C - G^T D G`, solved densely (`x_v = (M + h gamma S)^-1 M b_v`, one LU of the
+/// `nv x nv` matrix per step, reused by the stages, which share `h gamma`).
 struct WSolver {
     active: bool,
+    /// Whether the contact's rank-3 part is in `J` at this step.
+    contact: bool,
+    /// The dense path (flexible bodies): `M`, `S`, the LU of `M + h gamma S` and its
+    /// `h gamma` (NaN: not factored).
+    dense: bool,
+    mass: DMatrix<f64>,
+    stiff: DMatrix<f64>,
+    lu: DMatrix<f64>,
+    pivots: Vec<usize>,
+    lu_h_gamma: f64,
+    lu_ok: bool,
+    work: Vec<f64>,
     /// `G`, row-major (3 x nv).
     g: Vec<f64>,
     /// `U = M^-1 G^T`, column-major (nv x 3).
@@ -694,9 +756,19 @@ struct WSolver {
 }
 
 impl WSolver {
-    fn new(nv: usize, n: usize) -> Self {
+    fn new(nv: usize, n: usize, dense: bool) -> Self {
+        let size = if dense { nv } else { 0 };
         Self {
             active: false,
+            contact: false,
+            dense,
+            mass: DMatrix::zeros(size, size),
+            stiff: DMatrix::zeros(size, size),
+            lu: DMatrix::zeros(size, size),
+            pivots: vec![0; size],
+            lu_h_gamma: f64::NAN,
+            lu_ok: false,
+            work: vec![0.0; size],
             g: vec![0.0; 3 * nv],
             u: vec![0.0; 3 * nv],
             d: Matrix3::zeros(),
@@ -725,7 +797,11 @@ impl<'m> ImpactSystem<'m> {
             rhs_y: vec![0.0; mb.nq() + mb.nv()],
             rhs_valid: false,
             peak: PeakTracker::default(),
-            w: WSolver::new(mb.nv(), mb.nq() + mb.nv() + QUADRATURES),
+            w: WSolver::new(
+                mb.nv(),
+                mb.nq() + mb.nv() + QUADRATURES,
+                !impact.elastic_damping.is_empty(),
+            ),
         }
     }
 
@@ -811,6 +887,7 @@ impl OdeSystem for ImpactSystem<'_> {
             self.w.dydt = dydt;
         }
         self.w.active = false;
+        self.w.contact = false;
         if !self.rhs_valid {
             return true;
         }
@@ -819,53 +896,100 @@ impl OdeSystem for ImpactSystem<'_> {
         let nv = mb.nv();
         let scratch = self.inner.scratch();
         let k = &scratch.kinematics;
-        let Some(e) = impact.element.evaluate(k) else {
-            return true;
-        };
-        let ck = &e.kinematics;
         let w = &mut self.w;
-        w.d = contact_force_velocity_jacobian(
-            &impact.contact,
-            ck.geometry.volume_m3,
-            ck.normal_velocity_mps,
-            &ck.tangential_velocity_W,
-            &ck.geometry.normal_W,
-        );
-        let p_W = ck.geometry.point_W;
-        let zero = Vector3::zeros();
-        let in_body = |b: usize| {
-            k.body_rotation(Some(b)).transpose() * (p_W - k.point_position(Some(b), &zero))
-        };
-        let bodies = &impact.element.bodies;
-        mb.point_jacobian(scratch, bodies.cover, &in_body(bodies.cover), &mut w.jac_a);
-        mb.point_jacobian(scratch, bodies.head, &in_body(bodies.head), &mut w.jac_b);
-        for r in 0..3 {
-            for c in 0..nv {
-                let g = w.jac_a[(r + 3, c)] - w.jac_b[(r + 3, c)];
-                w.g[r * nv + c] = g;
-                w.u[r * nv + c] = g;
+        if let Some(e) = impact.element.evaluate(k) {
+            let ck = &e.kinematics;
+            w.d = contact_force_velocity_jacobian(
+                &impact.contact,
+                ck.geometry.volume_m3,
+                ck.normal_velocity_mps,
+                &ck.tangential_velocity_W,
+                &ck.geometry.normal_W,
+            );
+            let p_W = ck.geometry.point_W;
+            let zero = Vector3::zeros();
+            let in_body = |b: usize| {
+                k.body_rotation(Some(b)).transpose() * (p_W - k.point_position(Some(b), &zero))
+            };
+            let bodies = &impact.element.bodies;
+            mb.point_jacobian(scratch, bodies.cover, &in_body(bodies.cover), &mut w.jac_a);
+            mb.point_jacobian(scratch, bodies.head, &in_body(bodies.head), &mut w.jac_b);
+            for r in 0..3 {
+                for c in 0..nv {
+                    let g = w.jac_a[(r + 3, c)] - w.jac_b[(r + 3, c)];
+                    w.g[r * nv + c] = g;
+                    w.u[r * nv + c] = g;
+                }
+                if !w.dense {
+                    mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
+                }
             }
-            mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
-        }
-        let mut a = Matrix3::zeros();
-        for i in 0..3 {
-            for j in 0..3 {
-                a[(i, j)] = (0..nv).map(|c| w.g[i * nv + c] * w.u[j * nv + c]).sum();
+            if !w.dense {
+                let mut a = Matrix3::zeros();
+                for i in 0..3 {
+                    for j in 0..3 {
+                        a[(i, j)] = (0..nv).map(|c| w.g[i * nv + c] * w.u[j * nv + c]).sum();
+                    }
+                }
+                w.da = w.d * a;
             }
+            w.contact = true;
         }
-        w.da = w.d * a;
-        w.active = true;
+        if w.dense {
+            // S = C (elastic rates) - G^T D G (contact), M from the last evaluation.
+            w.mass.copy_from(scratch.mass_matrix());
+            w.stiff.fill(0.0);
+            for (o, c) in &impact.elastic_damping {
+                let ne = c.nrows();
+                w.stiff.view_mut((*o, *o), (ne, ne)).copy_from(c);
+            }
+            if w.contact {
+                for i in 0..nv {
+                    for j in 0..nv {
+                        let mut dg = 0.0;
+                        for r in 0..3 {
+                            let dgr: f64 = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
+                            dg += w.g[r * nv + i] * dgr;
+                        }
+                        w.stiff[(i, j)] -= dg;
+                    }
+                }
+            }
+            w.lu_h_gamma = f64::NAN;
+            w.active = true;
+        } else {
+            w.active = w.contact;
+        }
         true
     }
 
     fn solve_w(&mut self, h_gamma: f64, b: &mut [f64]) {
-        let w = &self.w;
+        let w = &mut self.w;
         if !w.active {
             return;
         }
         let mb = &self.impact.multibody;
         let (nq, nv) = (mb.nq(), mb.nv());
         let bv = &mut b[nq..nq + nv];
+        if w.dense {
+            if w.lu_h_gamma != h_gamma {
+                w.lu.copy_from(&w.mass);
+                for (l, st) in w.lu.iter_mut().zip(w.stiff.iter()) {
+                    *l += h_gamma * st;
+                }
+                w.lu_ok = ode::lu::factor(&mut w.lu, &mut w.pivots);
+                w.lu_h_gamma = h_gamma;
+            }
+            if !w.lu_ok {
+                return;
+            }
+            for i in 0..nv {
+                w.work[i] = (0..nv).map(|j| w.mass[(i, j)] * bv[j]).sum();
+            }
+            ode::lu::solve(&w.lu, &w.pivots, &mut w.work);
+            bv.copy_from_slice(&w.work);
+            return;
+        }
         let mut gb = Vector3::zeros();
         for r in 0..3 {
             gb[r] = (0..nv).map(|c| w.g[r * nv + c] * bv[c]).sum();

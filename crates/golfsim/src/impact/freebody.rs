@@ -74,6 +74,20 @@ pub struct ImpactSolverParams {
     /// about 23 % fewer evaluations than the default but costs 7 to 16 % more instructions
     /// per impact (free body and rigid full club alike).
     pub method: Method,
+    /// Integration method when the model has flexible bodies (the Ritz shaft: full-club
+    /// impacts, the drive's strikes with `drive.shaft = "ritz"`). Default `ros34pw2`: the
+    /// shaft's overdamped torsion modes (rates up to 1.6e7 1/s for u0666) hold an explicit
+    /// method to steps of well under a microsecond, while the Rosenbrock-W method carries the
+    /// shaft's elastic damping and the contact in its `W` and takes steps set by accuracy:
+    /// on the default delivery, loaded grip, 13 times faster than Dormand-Prince for u0666
+    /// and twice for u0333 at the criterion of 04-impact.md (docs/impact.md,
+    /// tests/ode_impact_implicit.rs). Models without flexible bodies use `method`.
+    pub flexible_method: Method,
+    /// Relative tolerance with flexible bodies. Default 1e-5 (the W method's operating point:
+    /// halving it moves ball speed by about 1e-4 km/h and spin by under 0.01 rpm).
+    pub flexible_rtol: f64,
+    /// Absolute tolerance with flexible bodies. Default 1e-5.
+    pub flexible_atol: f64,
 }
 
 impl Default for ImpactSolverParams {
@@ -84,6 +98,9 @@ impl Default for ImpactSolverParams {
             max_contact_time_s: 0.003,
             projection: false,
             method: Method::DormandPrince45,
+            flexible_method: Method::Ros34pw2,
+            flexible_rtol: 1e-5,
+            flexible_atol: 1e-5,
         }
     }
 }
@@ -93,6 +110,18 @@ impl ImpactSolverParams {
     pub fn validate(&self, path: &str, v: &mut Validator) {
         v.strictly_within(&format!("{path}.rtol"), self.rtol, 1e-14, 1e-2);
         v.strictly_within(&format!("{path}.atol"), self.atol, 0.0, 1.0);
+        v.strictly_within(
+            &format!("{path}.flexible_rtol"),
+            self.flexible_rtol,
+            1e-14,
+            1e-2,
+        );
+        v.strictly_within(
+            &format!("{path}.flexible_atol"),
+            self.flexible_atol,
+            0.0,
+            1.0,
+        );
         v.strictly_within(
             &format!("{path}.max_contact_time_s"),
             self.max_contact_time_s,

@@ -1450,6 +1450,11 @@ impl Scratch {
     pub fn multipliers(&self) -> &DVector<f64> {
         &self.multipliers
     }
+    /// The joint-space mass matrix of the last forward dynamics (both triangles; zero where
+    /// branch-induced sparsity puts zeros).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.mass_matrix
+    }
     /// Rank of the constraint equations found by the last solve.
     pub fn constraint_rank(&self) -> usize {
         self.rank

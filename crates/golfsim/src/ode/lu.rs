@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 /// Factorises the square matrix `m` in place into `P m = L U` (unit lower `L` below the
 /// diagonal, `U` on and above it); `pivots[k]` is the row swapped with row `k` at step `k`.
 /// Returns false if a pivot is zero or not finite (singular or invalid matrix).
-pub(super) fn factor(m: &mut DMatrix<f64>, pivots: &mut [usize]) -> bool {
+pub(crate) fn factor(m: &mut DMatrix<f64>, pivots: &mut [usize]) -> bool {
     let n = m.nrows();
     debug_assert_eq!(m.ncols(), n);
     debug_assert_eq!(pivots.len(), n);
@@ -51,7 +51,7 @@ pub(super) fn factor(m: &mut DMatrix<f64>, pivots: &mut [usize]) -> bool {
 }
 
 /// Solves `m x = b` in place (`b` becomes `x`) with the factors from [`factor`].
-pub(super) fn solve(m: &DMatrix<f64>, pivots: &[usize], b: &mut [f64]) {
+pub(crate) fn solve(m: &DMatrix<f64>, pivots: &[usize], b: &mut [f64]) {
     let n = m.nrows();
     let a = m.as_slice();
     for (k, &p) in pivots.iter().enumerate() {

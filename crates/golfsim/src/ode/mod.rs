@@ -20,7 +20,7 @@ use std::fmt;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-mod lu;
+pub(crate) mod lu;
 mod rosenbrock;
 mod sdirk;
 
