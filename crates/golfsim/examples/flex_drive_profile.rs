@@ -22,6 +22,11 @@ fn main() {
     if let Some(c) = args.get(2) {
         scenario.club.shaft.coordinates = RitzCounts::parse(c).expect("uABCD");
     }
+    // SWING_METHOD=auto|dormand_prince45|sdirk4|ros34pw2 overrides drive.swing_method.
+    if let Ok(m) = std::env::var("SWING_METHOD") {
+        scenario.drive.swing_method =
+            serde_json::from_value(serde_json::Value::String(m)).expect("swing method");
+    }
     let model = DriveModel::new(&scenario).expect("model");
     let mut times = PhaseTimes::default();
     let run = model.run(&timings, &mut times).expect("run");

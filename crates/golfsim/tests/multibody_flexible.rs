@@ -758,3 +758,51 @@ fn flexible_validation_names_field_value_and_rule() {
     assert_eq!(model.elastic_coordinate("base", 1).unwrap(), (8, 7));
     let _ = DMatrix::<f64>::zeros(1, 1);
 }
+
+/// The engine's structured `W` for the Rosenbrock-W method (`MultibodySystem::prepare_w`:
+/// the flexible bodies' elastic damping `C`, `W_v = M^-1 (M + h gamma C)`): on the damped
+/// cantilever, whose overdamped high modes make it stiff, ROS34PW2 follows Dormand-Prince at
+/// rtol 1e-11 to the accuracy its tolerance asks and is not held by those modes.
+#[test]
+fn damped_cantilever_ros34pw2_with_elastic_w_matches_dp45_and_is_not_stability_limited() {
+    use golfsim::ode::Method;
+    let model = cantilever_model(0.05, 4);
+    let st = cantilever_state(&model);
+    let run = |method: Method, rtol: f64| {
+        let mut sys = MultibodySystem::new(&model);
+        let y0 = sys.y_from_state(&st);
+        let opts = SolverOptions {
+            rtol,
+            atol: rtol,
+            method,
+            ..Default::default()
+        };
+        let sol = integrate(&mut sys, 0.0, &y0, 0.3, &opts).unwrap();
+        (sol.y.clone(), sol.stats)
+    };
+    let (reference, ref_stats) = run(Method::DormandPrince45, 1e-11);
+    let (w, w_stats) = run(Method::Ros34pw2, 1e-6);
+    let (_, e_stats) = run(Method::DormandPrince45, 1e-6);
+    let err = w
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let scale = reference.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    eprintln!(
+        "damped cantilever 0.3 s: ROS34PW2 1e-6 {w_stats:?} max error {:.2e} of {scale:.3}; \
+         DP45 1e-6 {e_stats:?}; reference DP45 1e-11 {ref_stats:?}",
+        err
+    );
+    assert!(
+        err < 1e-4 * scale,
+        "ROS34PW2 state differs from the DP45 reference by {err:e} (limit 1e-4 of {scale})"
+    );
+    assert!(
+        2 * w_stats.accepted_steps < e_stats.accepted_steps,
+        "ROS34PW2 took {} steps, DP45 {} at the same tolerance: the elastic W should free it \
+         from the overdamped modes (limit half)",
+        w_stats.accepted_steps,
+        e_stats.accepted_steps
+    );
+}

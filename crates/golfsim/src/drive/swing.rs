@@ -142,6 +142,12 @@ impl OdeSystem for DriveSwingSystem<'_> {
     fn event_terminal(&self, index: usize) -> bool {
         index > 0
     }
+    fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {
+        self.inner.prepare_w(t, y)
+    }
+    fn solve_w(&mut self, h_gamma: f64, b: &mut [f64]) {
+        self.inner.solve_w(h_gamma, b);
+    }
     fn after_step(&mut self, t: f64, y: &mut [f64]) -> bool {
         let changed = self.inner.after_step(t, y);
         let (w, vz, b) = self.measures(t, y);

@@ -269,7 +269,7 @@ impl AttachedImpact {
         };
         multibody.add_force_element(Arc::new(element.clone()));
         multibody.add_force_element(Arc::new(spring.clone()));
-        let elastic_damping = elastic_damping(&multibody);
+        let elastic_damping = multibody.elastic_damping();
         Ok(Self {
             head: head.clone(),
             ball: ball_model,
@@ -587,34 +587,6 @@ impl AttachedImpact {
     }
 }
 
-/// `C = -dQ/d eta'` of each flexible body's generalised forces, by unit differences at rest
-/// (exact when the forces are linear in the rates, as the Ritz beam's `-(K eta + beta K eta')`;
-/// otherwise a Jacobian approximation, which a W-method allows). The stiff part of a flexible
-/// club: the overdamped torsion modes relax at about `beta omega^2` (1.6e6 1/s for u0333).
-fn elastic_damping(mb: &Multibody) -> Vec<(usize, DMatrix<f64>)> {
-    mb.bodies()
-        .iter()
-        .filter_map(|b| b.flexible.as_ref())
-        .map(|f| {
-            let n = f.n_e;
-            let eta = vec![0.0; n];
-            let mut rate = vec![0.0; n];
-            let (mut base, mut out) = (vec![0.0; n], vec![0.0; n]);
-            f.model.generalized_forces(&eta, &rate, &mut base);
-            let mut c = DMatrix::zeros(n, n);
-            for j in 0..n {
-                rate[j] = 1.0;
-                f.model.generalized_forces(&eta, &rate, &mut out);
-                rate[j] = 0.0;
-                for i in 0..n {
-                    c[(i, j)] = -(out[i] - base[i]);
-                }
-            }
-            (f.v_offset, c)
-        })
-        .collect()
-}
-
 fn hosel_reaction(
     impact: &AttachedImpact,
     state: &State,
@@ -727,7 +699,7 @@ struct ImpactSystem<'m> {
 /// three solves with the factorised mass matrix and 3 x 3 algebra, no n x n matrix.
 ///
 /// With flexible bodies the stiff part also holds their elastic damping, `-M^-1 C` on the
-/// elastic rates (`C` of [`elastic_damping`], constant): then `W = M^-1 (M + h gamma S)` with
+/// elastic rates (`C` of [`Multibody::elastic_damping`], constant): then `W = M^-1 (M + h gamma S)` with
 /// `S = C - G^T D G`, solved densely (`x_v = (M + h gamma S)^-1 M b_v`, one LU of the
 /// `nv x nv` matrix per step, reused by the stages, which share `h gamma`).
 struct WSolver {

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::description::{
     ConstraintDescription, ConstraintOptions, ForceElementDescription, JointKind,
@@ -772,6 +772,36 @@ impl Multibody {
         }
         Ok((b.q_offset + k, b.v_offset + k))
     }
+    /// `(v_offset, C)` for each flexible body, `C = -dQ/d eta'` (`n_e x n_e`) of its
+    /// generalised forces by unit differences at rest: exact when the forces are linear in
+    /// the rates (the Ritz beam's `-(K eta + beta K eta')`), otherwise a Jacobian
+    /// approximation, as the Rosenbrock-W solvers that use it allow
+    /// ([`MultibodySystem`](super::MultibodySystem), the attached impact). The stiff part of
+    /// a flexible club: its overdamped torsion modes relax at about `beta omega^2`.
+    pub fn elastic_damping(&self) -> Vec<(usize, DMatrix<f64>)> {
+        self.bodies
+            .iter()
+            .filter_map(|b| b.flexible.as_ref())
+            .map(|f| {
+                let n = f.n_e;
+                let eta = vec![0.0; n];
+                let mut rate = vec![0.0; n];
+                let (mut base, mut out) = (vec![0.0; n], vec![0.0; n]);
+                f.model.generalized_forces(&eta, &rate, &mut base);
+                let mut c = DMatrix::zeros(n, n);
+                for j in 0..n {
+                    rate[j] = 1.0;
+                    f.model.generalized_forces(&eta, &rate, &mut out);
+                    rate[j] = 0.0;
+                    for i in 0..n {
+                        c[(i, j)] = -(out[i] - base[i]);
+                    }
+                }
+                (f.v_offset, c)
+            })
+            .collect()
+    }
+
     /// Whether any body is flexible.
     pub fn has_flexible_bodies(&self) -> bool {
         !self.flexible.is_empty()

@@ -48,6 +48,49 @@ pub struct MultibodySystem<'m> {
     events: Vec<MultibodyEvent>,
     drift: DriftReport,
     error: Option<MultibodyError>,
+    /// The structured `W` of the Rosenbrock-W method for a model with flexible bodies.
+    w: Option<ElasticW>,
+    /// Whether the scratch holds the forward dynamics (mass matrix) of `state`.
+    rhs_fresh: bool,
+}
+
+/// `W = I - h gamma J` with `J` only the flexible bodies' elastic damping,
+/// `dvdot/dv = -M^-1 C` (`C` of [`Multibody::elastic_damping`], padded to `nv x nv`; every
+/// other block zero, as a W-method allows): `W_v = M^-1 (M + h gamma C)`, so
+/// `x_v = (M + h gamma C)^-1 M b_v`, one LU per step (the stages share `h gamma`). The mass
+/// matrix is the one of the step's first evaluation; loop constraints are left out of `W`.
+struct ElasticW {
+    damping: nalgebra::DMatrix<f64>,
+    mass: nalgebra::DMatrix<f64>,
+    lu: nalgebra::DMatrix<f64>,
+    pivots: Vec<usize>,
+    h_gamma: f64,
+    ok: bool,
+    work: Vec<f64>,
+}
+
+impl ElasticW {
+    fn new(model: &Multibody) -> Option<Self> {
+        let blocks = model.elastic_damping();
+        if blocks.is_empty() {
+            return None;
+        }
+        let nv = model.nv();
+        let mut damping = nalgebra::DMatrix::zeros(nv, nv);
+        for (o, c) in &blocks {
+            let n = c.nrows();
+            damping.view_mut((*o, *o), (n, n)).copy_from(c);
+        }
+        Some(Self {
+            damping,
+            mass: nalgebra::DMatrix::zeros(nv, nv),
+            lu: nalgebra::DMatrix::zeros(nv, nv),
+            pivots: vec![0; nv],
+            h_gamma: f64::NAN,
+            ok: false,
+            work: vec![0.0; nv],
+        })
+    }
 }
 
 impl<'m> MultibodySystem<'m> {
@@ -62,6 +105,8 @@ impl<'m> MultibodySystem<'m> {
             events: Vec::new(),
             drift: DriftReport::default(),
             error: None,
+            w: ElasticW::new(model),
+            rhs_fresh: false,
         }
     }
     /// Add an event function.
@@ -103,6 +148,7 @@ impl<'m> MultibodySystem<'m> {
     }
 
     fn load(&mut self, t: f64, y: &[f64]) {
+        self.rhs_fresh = false;
         let nq = self.model.nq();
         self.state.t = t;
         self.state.q.as_mut_slice().copy_from_slice(&y[..nq]);
@@ -137,6 +183,7 @@ impl OdeSystem for MultibodySystem<'_> {
                 dydt[nq..].copy_from_slice(vdot.as_slice());
                 self.model
                     .configuration_rate(&y[..nq], &y[nq..], &mut dydt[..nq]);
+                self.rhs_fresh = true;
             }
             Err(e) => {
                 if self.error.is_none() {
@@ -145,6 +192,50 @@ impl OdeSystem for MultibodySystem<'_> {
                 dydt.fill(f64::NAN);
             }
         }
+    }
+
+    fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {
+        if self.w.is_none() {
+            return false;
+        }
+        let nq = self.model.nq();
+        let same = self.rhs_fresh
+            && t == self.state.t
+            && y[..nq] == *self.state.q.as_slice()
+            && y[nq..] == *self.state.v.as_slice();
+        if !same {
+            let mut dydt = vec![0.0; y.len()];
+            self.rhs(t, y, &mut dydt);
+        }
+        let mass = self.scratch.mass_matrix();
+        let w = self.w.as_mut().expect("checked above");
+        w.mass.copy_from(mass);
+        w.h_gamma = f64::NAN;
+        true
+    }
+
+    fn solve_w(&mut self, h_gamma: f64, b: &mut [f64]) {
+        let nq = self.model.nq();
+        let Some(w) = self.w.as_mut() else {
+            return;
+        };
+        if w.h_gamma != h_gamma {
+            w.lu.copy_from(&w.mass);
+            for (l, c) in w.lu.iter_mut().zip(w.damping.iter()) {
+                *l += h_gamma * c;
+            }
+            w.ok = crate::ode::lu::factor(&mut w.lu, &mut w.pivots);
+            w.h_gamma = h_gamma;
+        }
+        if !w.ok {
+            return;
+        }
+        let bv = &mut b[nq..];
+        for (i, x) in w.work.iter_mut().enumerate() {
+            *x = (0..bv.len()).map(|j| w.mass[(i, j)] * bv[j]).sum();
+        }
+        crate::ode::lu::solve(&w.lu, &w.pivots, &mut w.work);
+        bv.copy_from_slice(&w.work);
     }
 
     fn event_count(&self) -> usize {

@@ -61,6 +61,8 @@ pub enum MethodChoice {
     DormandPrince45,
     /// Always the implicit SDIRK4.
     Sdirk4,
+    /// Always the Rosenbrock-W ROS34PW2 (with the system's structured `W` if it has one).
+    Ros34pw2,
 }
 
 impl MethodChoice {
@@ -69,6 +71,7 @@ impl MethodChoice {
         match self {
             MethodChoice::DormandPrince45 => Method::DormandPrince45,
             MethodChoice::Sdirk4 => Method::Sdirk4,
+            MethodChoice::Ros34pw2 => Method::Ros34pw2,
             MethodChoice::Auto if rate_per_s > STIFF_RATE_PER_S => Method::Sdirk4,
             MethodChoice::Auto => Method::DormandPrince45,
         }
