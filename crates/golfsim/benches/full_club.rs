@@ -1,8 +1,10 @@
 //! Full-club impact benchmarks (issue 5, target at most 1 ms median): one impact from the
-//! default delivery, loaded grip, default tolerance (rtol 1e-7), with the default Ritz shaft
-//! of the full-club impact (u0666, Legendre), the swing's u0333, the reference u0111 and a
-//! rigid shaft (the engine's cost without elastic coordinates); u0666 and u0333 also with the
-//! implicit SDIRK4 (the overdamped high torsion modes are stiffer than the contact).
+//! default delivery, loaded grip, with the default Ritz shaft of the full-club impact (u0666,
+//! Legendre), the swing's u0333, the reference u0111 and a rigid shaft (the engine's cost
+//! without elastic coordinates). The flexible shafts at their default integration (the
+//! Rosenbrock-W ROS34PW2 with the shaft's elastic damping in `W`, rtol = atol = 1e-5) and,
+//! for comparison, with Dormand-Prince and SDIRK4 at the rigid models' tolerance (rtol 1e-6,
+//! atol 1e-8; Dormand-Prince was the default until 2026-12-15).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use golfsim::ball::BallParams;
@@ -12,9 +14,16 @@ use golfsim::impact::{Delivery, ImpactParams, ImpactRecording, ImpactSolverParam
 use golfsim::ode::Method;
 use golfsim::shaft::RitzCounts;
 
-fn model(shaft: FullClubShaft, counts: RitzCounts, method: Method) -> FullClubImpact {
+fn model(shaft: FullClubShaft, counts: RitzCounts, method: Option<Method>) -> FullClubImpact {
     let mut impact = ImpactParams::default();
-    impact.solver.method = method;
+    if let Some(method) = method {
+        // Any host: the rigid models' method and, for a flexible shaft, the same method at
+        // the rigid models' tolerances.
+        impact.solver.method = method;
+        impact.solver.flexible_method = method;
+        impact.solver.flexible_rtol = impact.solver.rtol;
+        impact.solver.flexible_atol = impact.solver.atol;
+    }
     impact.full_club.shaft = shaft;
     impact.full_club.ritz_coordinates = counts;
     FullClubImpact::new(
@@ -30,39 +39,21 @@ fn full_club(c: &mut Criterion) {
     let d = Delivery::default();
     let mut group = c.benchmark_group("full_club_impact");
     group.sample_size(10);
-    let (dp5, sdirk) = (Method::DormandPrince45, Method::Sdirk4);
+    let (dp5, sdirk) = (Some(Method::DormandPrince45), Some(Method::Sdirk4));
+    let (ritz, u6, u3, u1) = (
+        FullClubShaft::Ritz,
+        RitzCounts::uniform(6),
+        RitzCounts::DEFAULT,
+        RitzCounts::REFERENCE_U0111,
+    );
     for (name, shaft, counts, method) in [
-        (
-            "ritz_u0666_default",
-            FullClubShaft::Ritz,
-            RitzCounts::uniform(6),
-            dp5,
-        ),
-        (
-            "ritz_u0666_sdirk4",
-            FullClubShaft::Ritz,
-            RitzCounts::uniform(6),
-            sdirk,
-        ),
-        ("ritz_u0333", FullClubShaft::Ritz, RitzCounts::DEFAULT, dp5),
-        (
-            "ritz_u0333_sdirk4",
-            FullClubShaft::Ritz,
-            RitzCounts::DEFAULT,
-            sdirk,
-        ),
-        (
-            "ritz_u0111",
-            FullClubShaft::Ritz,
-            RitzCounts::REFERENCE_U0111,
-            dp5,
-        ),
-        (
-            "rigid_shaft",
-            FullClubShaft::Rigid,
-            RitzCounts::DEFAULT,
-            dp5,
-        ),
+        ("ritz_u0666_default", ritz, u6, None),
+        ("ritz_u0666_dormand_prince", ritz, u6, dp5),
+        ("ritz_u0666_sdirk4", ritz, u6, sdirk),
+        ("ritz_u0333_default", ritz, u3, None),
+        ("ritz_u0333_dormand_prince", ritz, u3, dp5),
+        ("ritz_u0111_default", ritz, u1, None),
+        ("rigid_shaft", FullClubShaft::Rigid, u3, None),
     ] {
         let m = model(shaft, counts, method);
         group.bench_function(name, |b| {
@@ -77,7 +68,7 @@ fn full_club(c: &mut Criterion) {
     }
     // The rigid shaft with the Rosenbrock-W method and the contact's structured solver, at
     // its operating point on the free-body impact (docs/integrators.md).
-    let mut m = model(FullClubShaft::Rigid, RitzCounts::DEFAULT, dp5);
+    let mut m = model(FullClubShaft::Rigid, RitzCounts::DEFAULT, None);
     m = m.with_solver(ImpactSolverParams {
         rtol: 1e-5,
         atol: 1e-5,
