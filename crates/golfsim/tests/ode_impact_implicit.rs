@@ -30,6 +30,17 @@ fn model(method: Method, rtol: f64, atol: f64) -> FreeBodyImpact {
     .unwrap()
 }
 
+/// The full club of the default club and ball for `impact`.
+fn full_club(impact: &ImpactParams) -> golfsim::impact::full_club::FullClubImpact {
+    golfsim::impact::full_club::FullClubImpact::new(
+        &golfsim::club::ClubParams::default(),
+        &BallParams::default(),
+        impact,
+        9.81,
+    )
+    .unwrap()
+}
+
 fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
     let speed_kmh = 3.6 * (a.ball_speed_mps - b.ball_speed_mps).abs();
     let spin_rpm = (a.backspin_rpm - b.backspin_rpm)
@@ -196,17 +207,10 @@ fn ros34pw2_impact_converges_under_tolerance_halving_within_0_01_kmh_and_1_rpm()
 
 #[test]
 fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
-    use golfsim::club::ClubParams;
     use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
     let mut impact = ImpactParams::default();
     impact.full_club.shaft = FullClubShaft::Rigid;
-    let base = FullClubImpact::new(
-        &ClubParams::default(),
-        &BallParams::default(),
-        &impact,
-        9.81,
-    )
-    .unwrap();
+    let base = full_club(&impact);
     let with = |method, rtol, atol| {
         base.with_solver(ImpactSolverParams {
             rtol,
@@ -249,20 +253,12 @@ fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
 #[test]
 fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in_under_a_fifth_of_the_steps(
 ) {
-    use golfsim::club::ClubParams;
-    use golfsim::impact::full_club::FullClubImpact;
     use golfsim::shaft::RitzCounts;
     let d = Delivery::default();
     for counts in [RitzCounts::DEFAULT, RitzCounts::uniform(6)] {
         let mut impact = ImpactParams::default();
         impact.full_club.ritz_coordinates = counts;
-        let base = FullClubImpact::new(
-            &ClubParams::default(),
-            &BallParams::default(),
-            &impact,
-            9.81,
-        )
-        .unwrap();
+        let base = full_club(&impact);
         let default = ImpactSolverParams::default();
         assert_eq!(
             base.attached().integration(),
