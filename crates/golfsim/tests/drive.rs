@@ -367,3 +367,58 @@ fn flexible_club_drive_u0111_explicit_and_implicit_agree_on_carry_to_0_1_yd() {
         "auto picked SDIRK4 for u0333"
     );
 }
+
+/// Projecting the torso loop only past 3e-11 m / 3e-10 m/s (the default) instead of after
+/// every swing step: against the tight reference (rtol 1e-9, projecting every step) the
+/// carry is no further off than twice the every-step drive's own error at the default
+/// tolerance, the loop stays below 1e-9 m, and the swing takes fewer right-hand sides (no
+/// restart of the reused last evaluation after a skipped projection).
+#[test]
+fn projecting_the_loop_past_3e_11_m_only_is_as_accurate_as_every_step_against_rtol_1e_9() {
+    let t = feasible();
+    let lazy_model = model(|_| {});
+    let every = |s: &mut Scenario| {
+        s.drive.swing_projection_trigger_m = 0.0;
+        s.drive.swing_projection_trigger_mps = 0.0;
+    };
+    let every_model = model(every);
+    let tight_model = model(|s| {
+        every(s);
+        s.drive.swing_rtol = 1e-9;
+        s.drive.swing_atol = 1e-9;
+    });
+    let lazy = outcome(&lazy_model, &t);
+    let each = outcome(&every_model, &t);
+    let tight = outcome(&tight_model, &t);
+    let dc = (lazy.flight.carry_m - tight.flight.carry_m).abs();
+    let d_tol = (each.flight.carry_m - tight.flight.carry_m).abs();
+    let swing_rhs = |m: &DriveModel| {
+        let mut times = golfsim::drive::PhaseTimes::default();
+        m.run(&t, &mut times)
+            .unwrap()
+            .swing
+            .solution
+            .stats
+            .rhs_evaluations
+    };
+    let (n_lazy, n_every) = (swing_rhs(&lazy_model), swing_rhs(&every_model));
+    eprintln!(
+        "carry {} (trigger), {} (every step), {} m (rtol 1e-9): off by {dc:.2e} and \
+         {d_tol:.2e} m; drift {:.2e} vs {:.2e} m; swing right-hand sides {n_lazy} vs {n_every}",
+        lazy.flight.carry_m,
+        each.flight.carry_m,
+        tight.flight.carry_m,
+        lazy.max_constraint_drift_m,
+        each.max_constraint_drift_m
+    );
+    assert!(
+        dc <= 2.0 * d_tol,
+        "with the trigger the carry is {dc:e} m off the rtol-1e-9 reference, projecting every \
+         step {d_tol:e} m (limit twice that)"
+    );
+    assert!(lazy.max_constraint_drift_m < 1e-9);
+    assert!(
+        n_lazy < n_every,
+        "{n_lazy} right-hand sides with the trigger, {n_every} projecting every step"
+    );
+}

@@ -466,6 +466,10 @@ impl DriveModel {
             ball_radius_m: self.ball_radius_m,
             max_tee_m: p.max_tee_height_m(),
             method: p.swing_method.resolve(golfer.stiffest_elastic_rate_per_s),
+            projection_trigger: crate::multibody::ConstraintResidual {
+                position_m: p.swing_projection_trigger_m,
+                velocity_mps: p.swing_projection_trigger_mps,
+            },
         };
         let swing = run_swing(&golfer, &torques, &address, &settings)
             .map_err(|e| Self::failed(e.to_string()))?;

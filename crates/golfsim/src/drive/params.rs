@@ -74,6 +74,16 @@ pub struct DriveParams {
     /// stiffest elastic rate exceeds [`crate::ode::STIFF_RATE_PER_S`], then the implicit SDIRK4
     /// (docs/drive.md, "The flexible club in the swing").
     pub swing_method: MethodChoice,
+    /// The torso loop is projected back onto its constraint (to 1e-13 m) after a swing step
+    /// only once its position residual exceeds this [m]. Default 3e-11: a step adds up to
+    /// about 7e-11 m of drift, and every projection costs the explicit method its reused
+    /// last evaluation (and the projection's own mass-matrix work); with the trigger the
+    /// swing takes about 10 % fewer evaluations and 25 % less time, and the carry moves by
+    /// less than the swing tolerance's own error (test in tests/drive.rs, docs/drive.md).
+    /// Zero projects after every step.
+    pub swing_projection_trigger_m: f64,
+    /// The same for the loop's velocity residual [m/s]. Default 3e-10.
+    pub swing_projection_trigger_mps: f64,
 }
 
 impl Default for DriveParams {
@@ -93,6 +103,8 @@ impl Default for DriveParams {
             swing_max_step_s: 0.01,
             swing_time_limit_s: 2.0,
             swing_method: MethodChoice::Auto,
+            swing_projection_trigger_m: 3e-11,
+            swing_projection_trigger_mps: 3e-10,
         }
     }
 }
@@ -131,6 +143,18 @@ impl DriveParams {
             );
         }
         v.strictly_within(&p("swing_rtol"), self.swing_rtol, 1e-14, 1e-3);
+        v.within(
+            &p("swing_projection_trigger_m"),
+            self.swing_projection_trigger_m,
+            0.0,
+            1e-6,
+        );
+        v.within(
+            &p("swing_projection_trigger_mps"),
+            self.swing_projection_trigger_mps,
+            0.0,
+            1e-4,
+        );
         v.strictly_within(&p("swing_atol"), self.swing_atol, 0.0, 1e-3);
         v.strictly_within(&p("swing_max_step_s"), self.swing_max_step_s, 0.0, 0.1);
         v.strictly_within(&p("swing_time_limit_s"), self.swing_time_limit_s, 0.0, 10.0);

@@ -183,6 +183,8 @@ pub struct SwingSettings {
     pub max_tee_m: f64,
     /// Integration method.
     pub method: crate::ode::Method,
+    /// Project the loop only past these residuals (`MultibodySystem::projection_trigger`).
+    pub projection_trigger: crate::multibody::ConstraintResidual,
 }
 
 /// Integrates the swing from `address` at rest.
@@ -193,7 +195,8 @@ pub fn run_swing(
     settings: &SwingSettings,
 ) -> Result<DriveSwing, GolferError> {
     let mb = &model.multibody;
-    let (inner, y0) = model.swing_start(torques, address)?;
+    let (mut inner, y0) = model.swing_start(torques, address)?;
+    inner.projection_trigger = settings.projection_trigger;
     let mut system = DriveSwingSystem {
         inner,
         model,

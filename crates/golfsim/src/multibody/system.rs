@@ -45,6 +45,10 @@ pub struct MultibodySystem<'m> {
     /// Project onto the constraint manifolds (and normalise quaternions) after every accepted
     /// step. Default true.
     pub projection: bool,
+    /// With `projection`, project only once a residual exceeds this (position [m], velocity
+    /// [m/s]); below it the step is left as it is and the residual reported. Default zero:
+    /// project after every step.
+    pub projection_trigger: ConstraintResidual,
     events: Vec<MultibodyEvent>,
     drift: DriftReport,
     error: Option<MultibodyError>,
@@ -102,6 +106,7 @@ impl<'m> MultibodySystem<'m> {
             state: model.state(),
             elements: Vec::new(),
             projection: true,
+            projection_trigger: ConstraintResidual::default(),
             events: Vec::new(),
             drift: DriftReport::default(),
             error: None,
@@ -269,6 +274,19 @@ impl OdeSystem for MultibodySystem<'_> {
                 self.drift.max_after_projection = self.drift.max_before_projection;
             }
             return false;
+        }
+        if self.projection_trigger.position_m > 0.0 || self.projection_trigger.velocity_mps > 0.0 {
+            let r = self
+                .model
+                .constraint_residual(&self.state, &mut self.scratch);
+            if r.position_m <= self.projection_trigger.position_m
+                && r.velocity_mps <= self.projection_trigger.velocity_mps
+            {
+                self.drift.max_before_projection =
+                    max_residual(self.drift.max_before_projection, r);
+                self.drift.max_after_projection = max_residual(self.drift.max_after_projection, r);
+                return false;
+            }
         }
         match self.model.project(&mut self.state, &mut self.scratch) {
             Ok(report) => {
