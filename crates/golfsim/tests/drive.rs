@@ -181,7 +181,11 @@ fn the_best_carry_is_converged_in_the_candidate_sampling_to_0_1_yd() {
                 &t,
             )
         };
-        let base = run(6, 2e-5);
+        let defaults = golfsim::drive::DriveParams::default();
+        let base = run(
+            defaults.candidate_samples,
+            defaults.candidate_time_tolerance_s,
+        );
         let fine = run(24, 2e-6);
         let coarse = run(3, 2e-5);
         let d = (base.flight.carry_m - fine.flight.carry_m).abs() / M_PER_YD;

@@ -12,7 +12,8 @@
 //!    towards it, the head has not touched the ground since the top, the ball is not too
 //!    close to the body and the face is not too open or closed. The feasible instants form
 //!    intervals (their ends located by bisection on the continuous solution); each is
-//!    sampled uniformly, the best sample's bracket is refined by golden section;
+//!    sampled uniformly, the best sample's bracket is refined by Brent's search
+//!    (parabolic steps safeguarded by golden sections);
 //! 4. at each candidate a strike ([`strike::Striker`]) and the flight; the largest carry
 //!    fixes the ball position and the outcome;
 //! 5. a swing without a feasible instant is discarded with a typed reason ([`DiscardReason`])
@@ -788,10 +789,11 @@ impl DriveModel {
                 };
                 let c_in = search.carry_at(inside);
                 if c_in.is_nan() || c_in >= carries[i] {
-                    search.golden(lo, hi, tol);
+                    let x = if c_in.is_nan() { t_best } else { inside };
+                    search.brent(lo, hi, x, tol);
                 }
             } else {
-                search.golden(lo, hi, tol);
+                search.brent(lo, hi, t_best, tol);
             }
         }
         let Search {
@@ -1001,42 +1003,199 @@ impl Search<'_, '_> {
         carry
     }
 
-    /// Golden-section search for the largest carry on `[lo, hi]`.
-    fn golden(&mut self, mut lo: f64, mut hi: f64, tol: f64) {
-        const R: f64 = 0.618_033_988_749_894_8;
-        let value = |s: &mut Self, t: f64| {
-            let c = s.carry_at(t);
-            if c.is_nan() {
-                f64::NEG_INFINITY
-            } else {
-                c
+    /// Brent's search ([`brent_maximise`]) for the largest carry on `[lo, hi]` from the
+    /// evaluated sample `x`; a failed strike counts as minus infinity.
+    fn brent(&mut self, lo: f64, hi: f64, x: f64, tol: f64) {
+        brent_maximise(
+            |t| {
+                let c = self.carry_at(t);
+                if c.is_nan() {
+                    f64::NEG_INFINITY
+                } else {
+                    c
+                }
+            },
+            lo,
+            hi,
+            x,
+            tol,
+        );
+    }
+}
+
+/// Brent's search (parabolic interpolation safeguarded by golden sections; Brent 1973,
+/// *Algorithms for Minimization without Derivatives*, ch. 5) for the largest value of `f`
+/// on `[lo, hi]`, started at `x` inside it (or at an end) with the bracket's ends as the two
+/// earlier points, so that its first step can be the parabola through the three. `f` may be
+/// a cache: the search asks for `x`, `lo` and `hi` again. Stops when the bracket is at most
+/// `tol` long; a non-finite value (minus infinity: a failed evaluation) forces golden steps.
+/// Returns the best point and its value.
+pub fn brent_maximise(
+    mut f: impl FnMut(f64) -> f64,
+    mut lo: f64,
+    mut hi: f64,
+    x: f64,
+    tol: f64,
+) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // 2 - golden ratio
+                                            // Minimise the negative.
+    let mut value = |t: f64| -f(t);
+    // Brent stops at max(x - a, b - x) <= 2 tol1, so the bracket is at most 4 tol1.
+    let tol1 = 0.25 * tol;
+    let (mut x, mut fx) = (x, value(x));
+    let (f_lo, f_hi) = (value(lo), value(hi));
+    let ((mut w, mut fw), (mut v, mut fv)) = if f_lo < f_hi {
+        ((lo, f_lo), (hi, f_hi))
+    } else {
+        ((hi, f_hi), (lo, f_lo))
+    };
+    if fw < fx {
+        // An end is better than the start: start there (the bracket stays).
+        std::mem::swap(&mut x, &mut w);
+        std::mem::swap(&mut fx, &mut fw);
+    }
+    // `e`: the step before last; the bracket's length lets the first step be parabolic.
+    let mut e: f64 = hi - lo;
+    let mut d: f64 = 0.0;
+    // Brent's method converges in far fewer; the cap only guards against a pathology.
+    for _ in 0..100 {
+        let xm = 0.5 * (lo + hi);
+        if (x - xm).abs() <= 2.0 * tol1 - 0.5 * (hi - lo) {
+            break;
+        }
+        let mut parabolic = false;
+        if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
+            let r = (x - w) * (fx - fv);
+            let q0 = (x - v) * (fx - fw);
+            let mut p = (x - v) * q0 - (x - w) * r;
+            let mut q = 2.0 * (q0 - r);
+            if q > 0.0 {
+                p = -p;
             }
+            q = q.abs();
+            if p.abs() < (0.5 * q * e).abs() && p > q * (lo - x) && p < q * (hi - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - lo < 2.0 * tol1 || hi - u < 2.0 * tol1 {
+                    d = tol1.copysign(xm - x);
+                }
+                parabolic = true;
+            }
+        }
+        if !parabolic {
+            e = if x >= xm { lo - x } else { hi - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
         };
-        let mut x1 = hi - R * (hi - lo);
-        let mut x2 = lo + R * (hi - lo);
-        let mut f1 = value(self, x1);
-        let mut f2 = value(self, x2);
-        while hi - lo > tol {
-            if f1 >= f2 {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - R * (hi - lo);
-                f1 = value(self, x1);
+        let fu = value(u);
+        if fu <= fx {
+            if u >= x {
+                lo = x;
             } else {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + R * (hi - lo);
-                f2 = value(self, x2);
+                hi = x;
+            }
+            (v, fv) = (w, fw);
+            (w, fw) = (x, fx);
+            (x, fx) = (u, fu);
+        } else {
+            if u < x {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv) = (w, fw);
+                (w, fw) = (u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
             }
         }
     }
+    (x, -fx)
 }
 
 /// Checks the swing section: `swing.timings` within the bounds of 02-golfer.md.
 pub fn validate_swing(swing: &SwingParams, v: &mut Validator) {
     if let Some(t) = &swing.timings {
         t.validate("swing.timings", v);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::brent_maximise;
+
+    /// Runs the search and returns the point, the value and the number of evaluations.
+    fn run(f: impl Fn(f64) -> f64, lo: f64, hi: f64, x: f64, tol: f64) -> (f64, f64, usize) {
+        let mut n = 0;
+        let (t, v) = brent_maximise(
+            |t| {
+                n += 1;
+                f(t)
+            },
+            lo,
+            hi,
+            x,
+            tol,
+        );
+        (t, v, n)
+    }
+
+    /// Evaluations a golden-section search needs to shrink `[0, 1]` to `tol`.
+    fn golden_evaluations(tol: f64) -> usize {
+        2 + (tol.ln() / 0.618_033_988_749_894_8_f64.ln()).ceil() as usize
+    }
+
+    #[test]
+    fn brent_finds_a_parabola_s_maximum_to_the_tolerance_in_fewer_evaluations_than_golden_section()
+    {
+        let tol = 1e-4;
+        let (t, v, n) = run(|t| 2.0 - (t - 0.3).powi(2), 0.0, 1.0, 0.5, tol);
+        assert!((t - 0.3).abs() <= tol, "t = {t}");
+        assert!((v - 2.0).abs() <= 1e-8, "v = {v}");
+        // 3 starting evaluations; the first parabola is exact, then tolerance-sized probes.
+        assert!(
+            n < golden_evaluations(tol) / 2,
+            "{n} evaluations, golden {}",
+            golden_evaluations(tol)
+        );
+    }
+
+    #[test]
+    fn brent_finds_a_smooth_maximum_and_a_kink_to_the_tolerance() {
+        let tol = 1e-5;
+        let (t, _, n) = run(f64::sin, 0.0, 3.0, 1.0, tol);
+        assert!(
+            (t - std::f64::consts::FRAC_PI_2).abs() <= tol,
+            "sin: t = {t}"
+        );
+        assert!(n < golden_evaluations(tol / 3.0), "sin: {n} evaluations");
+        // Not differentiable at the maximum: golden steps take over.
+        let (t, _, n) = run(|t| -(t - 0.7).abs(), 0.0, 1.0, 0.5, tol);
+        assert!((t - 0.7).abs() <= tol, "kink: t = {t}");
+        assert!(n <= 3 * golden_evaluations(tol), "kink: {n} evaluations");
+    }
+
+    #[test]
+    fn brent_avoids_failed_evaluations_and_finds_a_maximum_at_an_end() {
+        let tol = 1e-5;
+        // Minus infinity (a failed strike) beyond 0.8.
+        let f = |t: f64| {
+            if t > 0.8 {
+                f64::NEG_INFINITY
+            } else {
+                -(t - 0.6).powi(2)
+            }
+        };
+        let (t, _, _) = run(f, 0.0, 1.0, 0.9, tol);
+        assert!((t - 0.6).abs() <= tol, "t = {t}");
+        // Rising to the end of the bracket.
+        let (t, v, _) = run(|t| t, 0.0, 1.0, 0.5, tol);
+        assert!(1.0 - t <= tol && 1.0 - v <= tol, "t = {t}");
     }
 }

@@ -45,9 +45,12 @@ pub struct DriveParams {
     /// rpm, a shot that no aim brings back to the fairway. A choice, not a measurement.
     pub max_face_angle_deg: f64,
     /// Candidate strike instants sampled uniformly over each feasible interval before the
-    /// refinement. Default 6.
+    /// refinement. Default 4: on 90 swings around the stored optimum (spreads 0.02-0.1 of the
+    /// unit box) 3, 4, 5 and 6 samples all found the best carry of a 24-sample, 2e-6 s
+    /// reference to 0.001 yd, none missed a second maximum; 4 keeps a sample of margin
+    /// (`examples/candidate_sampling_study.rs`, docs/drive.md).
     pub candidate_samples: usize,
-    /// The refinement (golden section on the best bracket) stops when the bracket is
+    /// The refinement (Brent's search on the best bracket) stops when the bracket is
     /// shorter than this [s]. Default 2e-5 (the head moves about 1 mm): the best carry then
     /// changes by less than 0.01 yd (tests/drive.rs).
     pub candidate_time_tolerance_s: f64,
@@ -93,7 +96,7 @@ impl Default for DriveParams {
             tee_depth_m: 0.0,
             min_ball_distance_m: 0.45,
             max_face_angle_deg: 10.0,
-            candidate_samples: 6,
+            candidate_samples: 4,
             candidate_time_tolerance_s: 2e-5,
             strike: StrikeModel::Attached,
             shaft: FullClubShaft::Rigid,
