@@ -80,8 +80,14 @@ pub fn run(args: &DriveArgs) -> Result<ExitCode> {
     let elapsed = clock.elapsed().as_secs_f64();
     match &run.result {
         Ok(o) => {
+            let warnings = model.shaft_deflection_warnings(&run, o.impact_time_s);
+            for w in &warnings {
+                eprintln!("warning: {w}");
+            }
             if args.common.json {
-                println!("{}", drive_json(o, elapsed));
+                let mut v = drive_json(o, elapsed);
+                v["diagnostics"]["warnings"] = serde_json::json!(warnings);
+                println!("{v}");
             } else {
                 print_summary(&model, o, &source, elapsed);
             }

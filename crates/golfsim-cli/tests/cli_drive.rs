@@ -134,3 +134,61 @@ fn export_writes_urdf_and_mjcf_of_the_golfer_and_club() {
     let rigid = golfsim(&["export", "--format", "urdf", "--shaft", "rigid"]);
     assert!(!String::from_utf8_lossy(&rigid.stdout).contains("shaft_seg"));
 }
+
+/// The repository's root (the tests run in the crate's directory).
+fn repo(path: &str) -> String {
+    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn every_shipped_scenario_file_validates() {
+    let dir = repo("models");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_some_and(|x| x == "toml") {
+            let p = path.to_str().unwrap();
+            let out = golfsim(&["validate", p]);
+            assert!(
+                out.status.success(),
+                "{p}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 3, "{n} scenario files in {dir}");
+}
+
+#[test]
+fn the_shipped_flexible_swing_reproduces_its_optimiser_run_and_warns_about_the_deflection() {
+    // The optimiser's own drive of this swing (docs/figures/flexible_u0333/drive.json).
+    let stored: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("docs/figures/flexible_u0333/drive.json")).unwrap(),
+    )
+    .unwrap();
+    let out = golfsim(&[
+        "drive",
+        "--scenario",
+        &repo("models/flexible_u0333.toml"),
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let carry = |v: &serde_json::Value| v["flight"]["carry_m"].as_f64().unwrap();
+    // 1 mm: the drive's numerical resolution is about 1e-4 m (docs/drive.md).
+    assert!(
+        (carry(&v) - carry(&stored)).abs() < 1e-3,
+        "carry {} m against the optimiser's {} m",
+        carry(&v),
+        carry(&stored)
+    );
+    let warnings = v["diagnostics"]["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].as_str().unwrap().contains("droop"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("warning: peak shaft droop"));
+}

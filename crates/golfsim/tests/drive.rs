@@ -348,8 +348,24 @@ fn flexible_club_drive_u0111_explicit_and_implicit_agree_on_carry_to_0_1_yd() {
             peak_lead > 1e-3,
             "the shaft bends in the swing: peak lead {peak_lead} m"
         );
+        // The validity warning fires exactly when lead or droop passes 10 % of the flexible
+        // length; the rigid-club swing drives this shaft to about a quarter of it.
+        let peak = deflections
+            .iter()
+            .map(|d| d[0].abs().max(d[1].abs()))
+            .fold(0.0, f64::max);
+        let ratio = peak / run.golfer.flexible_length_m;
+        let warnings = m.shaft_deflection_warnings(&run, o.impact_time_s);
+        assert!(
+            ratio > 0.1 && warnings.len() == 1,
+            "peak deflection {peak} m = {ratio} of the flexible length: warnings {warnings:?}"
+        );
         runs.push((o.flight.carry_m, run.swing.solution.stats));
     }
+    let rigid = model(|_| {});
+    let run = rigid.run(&best, &mut PhaseTimes::default()).expect("swing");
+    let t = run.result.as_ref().expect("feasible").impact_time_s;
+    assert!(rigid.shaft_deflection_warnings(&run, t).is_empty());
     let ((c_explicit, st_e), (c_implicit, st_i)) = (runs[0], runs[1]);
     eprintln!(
         "u0111 carry: explicit {c_explicit} m ({st_e:?}), implicit {c_implicit} m ({st_i:?})"

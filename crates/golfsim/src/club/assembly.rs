@@ -300,6 +300,10 @@ impl ClubAssembly {
     pub fn mount(&self) -> BeamMount {
         self.mount
     }
+    /// The shaft's flexible length, clamp (grip point) to hosel entry [m].
+    pub fn flexible_length_m(&self) -> f64 {
+        self.shaft.length_m() - self.mount.clamp_from_butt_m - self.mount.hosel_insertion_m
+    }
     /// The rigid club's mass properties and landmarks in `G` (every variant's undeflected
     /// values).
     pub fn rigid(&self) -> &RigidClub {

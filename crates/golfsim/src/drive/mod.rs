@@ -866,6 +866,39 @@ impl DriveModel {
             .collect()
     }
 
+    /// Warnings about the validity of a flexible-club swing up to `t_stop`: a hosel
+    /// deflection (lead or droop, [`output::shaft_deflection`]) beyond 10 % of the shaft's
+    /// flexible length leaves the moderate-deflection range of the beam's kinematics (second
+    /// order in the slopes; docs/shaft.md), the same rule as the grip-driven runs. Empty for
+    /// a rigid club. Recomputes the swing's history (one kinematics pass per recorded step).
+    pub fn shaft_deflection_warnings(&self, run: &DriveRun, t_stop: f64) -> Vec<String> {
+        let length = run.golfer.flexible_length_m;
+        if length <= 0.0 {
+            return Vec::new();
+        }
+        let swing = self.swing_history(run, t_stop);
+        let deflections = self.shaft_deflections(run, &swing);
+        let (mut peak, mut at, mut which) = (0.0_f64, 0.0, "lead");
+        for (s, d) in swing.samples.iter().zip(&deflections) {
+            for (v, name) in [(d[0], "lead"), (d[1], "droop")] {
+                if v.abs() > peak {
+                    (peak, at, which) = (v.abs(), s.t_s, name);
+                }
+            }
+        }
+        let ratio = peak / length;
+        if ratio > 0.1 {
+            vec![format!(
+                "peak shaft {which} {peak:.3} m at {at:.3} s is {:.0} % of the shaft's flexible \
+                 length {length:.3} m: beyond the moderate-deflection range of the beam model \
+                 (10 %); the swing loads the shaft harder than the model is valid for",
+                100.0 * ratio
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+
     /// The swing's recorded history up to `t_stop` (every accepted step, the top and the
     /// stop instant) in the form of `golfer::swing`, for CSV and figures. The summary's
     /// "lowest point" is the strike instant `t_stop`.

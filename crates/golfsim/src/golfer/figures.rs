@@ -24,6 +24,19 @@ fn series_of(swing: &Swing, name: &str, f: impl Fn(&SwingSample) -> f64) -> Seri
     Series::line(name, swing.samples.iter().map(|s| [s.t_s, f(s)]).collect())
 }
 
+/// An angle series [deg] with a gap (a NaN point) wherever it wraps, i.e. jumps by more
+/// than `half_turn` between samples, so the plot does not draw the jump as a line.
+fn break_at_wraps(points: &[[f64; 2]], half_turn: f64) -> Vec<[f64; 2]> {
+    let mut out = Vec::with_capacity(points.len() + 4);
+    for (k, &p) in points.iter().enumerate() {
+        if k > 0 && (p[1] - points[k - 1][1]).abs() > half_turn {
+            out.push([0.5 * (p[0] + points[k - 1][0]), f64::NAN]);
+        }
+        out.push(p);
+    }
+    out
+}
+
 fn event_lines(swing: &Swing) -> Vec<RefLine> {
     let mut v = Vec::new();
     if let Some(t) = swing.summary.top_of_backswing_time_s {
@@ -123,7 +136,11 @@ pub fn grip_figure(swing: &Swing) -> Figure {
     let euler = ["a (about Y)", "b (about X')", "c (about Z'')"]
         .iter()
         .enumerate()
-        .map(|(k, n)| series_of(swing, n, |s| s.grip_euler_yxz_rad[k].to_degrees()))
+        .map(|(k, n)| {
+            let mut s = series_of(swing, n, |s| s.grip_euler_yxz_rad[k].to_degrees());
+            s.points = break_at_wraps(&s.points, 180.0);
+            s
+        })
         .collect();
     Figure::new(
         "Grip kinematics",
@@ -295,4 +312,26 @@ pub fn save_swing_figures(swing: &Swing, dir: &Path) -> Result<Vec<PathBuf>, Plo
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::break_at_wraps;
+
+    #[test]
+    fn a_wrapped_angle_series_gets_one_gap_per_wrap_and_keeps_every_sample() {
+        let p = [
+            [0.0, 170.0],
+            [1.0, 179.0],
+            [2.0, -179.0],
+            [3.0, -170.0],
+            [4.0, 10.0],
+        ];
+        let out = break_at_wraps(&p, 180.0);
+        assert_eq!(out.len(), 6);
+        assert_eq!(out[2][0], 1.5);
+        assert!(out[2][1].is_nan());
+        assert_eq!(out.iter().filter(|q| q[1].is_nan()).count(), 1);
+        assert_eq!(out.iter().filter(|q| !q[1].is_nan()).count(), p.len());
+    }
 }

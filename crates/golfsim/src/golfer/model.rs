@@ -168,6 +168,9 @@ pub struct GolferModel {
     /// ([`ClubAssembly::stiffest_elastic_rate_per_s`]; 0 for a rigid club): decides the
     /// swing's integrator.
     pub stiffest_elastic_rate_per_s: f64,
+    /// The shaft's flexible length, clamp to hosel entry ([`ClubAssembly::flexible_length_m`];
+    /// 0 for a rigid club) [m].
+    pub flexible_length_m: f64,
 }
 
 impl std::fmt::Debug for GolferModel {
@@ -455,6 +458,7 @@ impl GolferModel {
             universal,
             stiffest_elastic_rate_per_s: assembly
                 .map_or(0.0, ClubAssembly::stiffest_elastic_rate_per_s),
+            flexible_length_m: assembly.map_or(0.0, ClubAssembly::flexible_length_m),
             geometry: GolferGeometry {
                 hip_W: hip,
                 lumbar_W,

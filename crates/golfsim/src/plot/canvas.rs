@@ -319,12 +319,13 @@ impl<'a, DB: DrawingBackend> Canvas<'a, DB> {
         }
         let mut style = self.style(color, width, false);
         style.color = color.rgba(alpha);
-        self.area
-            .draw(&PathElement::new(
-                p.iter().map(|&q| self.pt(q)).collect::<Vec<_>>(),
-                style,
-            ))
-            .map_err(|e| e.to_string())
+        let points: Vec<(i32, i32)> = p.iter().map(|&q| self.pt(q)).collect();
+        for run in split_at_sharp_turns(&points) {
+            self.area
+                .draw(&PathElement::new(run, style))
+                .map_err(|e| e.to_string())?;
+        }
+        Ok(())
     }
 
     /// A polyline clipped to `clip`.
@@ -492,6 +493,42 @@ impl<'a, DB: DrawingBackend> Canvas<'a, DB> {
 }
 
 /// Clip the segment `a`-`b` to `r` (Liang-Barsky); `None` when it lies outside.
+/// Splits a pixel polyline at the vertices where a wide stroke's miter join would be longer
+/// than four line widths (SVG's default `stroke-miterlimit`: the segments meet at less than
+/// 29 deg). plotters' bitmap backend joins wide strokes by unlimited miters, so a reversal
+/// (a wrapped angle, a noisy series) would draw a spike across the figure; at a split the
+/// two runs end with butt caps instead. Repeated points are dropped first.
+fn split_at_sharp_turns(p: &[(i32, i32)]) -> Vec<Vec<(i32, i32)>> {
+    let mut q: Vec<(i32, i32)> = Vec::with_capacity(p.len());
+    for &v in p {
+        if q.last() != Some(&v) {
+            q.push(v);
+        }
+    }
+    let dir = |a: (i32, i32), b: (i32, i32)| {
+        let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+        let n = dx.hypot(dy);
+        (dx / n, dy / n)
+    };
+    let mut runs = Vec::new();
+    let mut run = Vec::with_capacity(q.len());
+    for (k, &v) in q.iter().enumerate() {
+        run.push(v);
+        if k > 0 && k + 1 < q.len() {
+            let (a, b) = (dir(q[k - 1], v), dir(v, q[k + 1]));
+            // Miter length / width = 1 / sin(theta / 2), theta the angle between the
+            // segments; sin^2(theta / 2) = (1 + d1 . d2) / 2 < 1/16 past the limit of 4.
+            if (1.0 + a.0 * b.0 + a.1 * b.1) / 2.0 < 1.0 / 16.0 {
+                runs.push(std::mem::replace(&mut run, vec![v]));
+            }
+        }
+    }
+    if run.len() >= 2 {
+        runs.push(run);
+    }
+    runs
+}
+
 fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<((f64, f64), (f64, f64))> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let mut t0: f64 = 0.0;
@@ -608,6 +645,37 @@ fn dashes(p: &[(f64, f64)], dash: f64, gap: f64) -> Vec<Vec<(f64, f64)>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sharp_turns_split_a_polyline_and_gentle_ones_do_not() {
+        // A reversal (a wrapped angle: up, jump down, up again) splits at both turns.
+        let zigzag = [(0, 0), (10, -50), (11, 50), (20, 0)];
+        let runs = split_at_sharp_turns(&zigzag);
+        assert_eq!(
+            runs,
+            vec![
+                vec![(0, 0), (10, -50)],
+                vec![(10, -50), (11, 50)],
+                vec![(11, 50), (20, 0)]
+            ]
+        );
+        // A right angle (miter ratio 1.41) and a straight line stay one run; repeated points go.
+        let gentle = [(0, 0), (10, 0), (10, 0), (10, 10), (20, 20)];
+        assert_eq!(
+            split_at_sharp_turns(&gentle),
+            vec![vec![(0, 0), (10, 0), (10, 10), (20, 20)]]
+        );
+        // 30 deg between the segments (ratio 3.86) joins, 20 deg (5.76) splits.
+        let v = |deg: f64| {
+            let r = (180.0 - deg).to_radians();
+            (
+                (1000.0 * (1.0 + r.cos())).round() as i32,
+                (1000.0 * r.sin()).round() as i32,
+            )
+        };
+        assert_eq!(split_at_sharp_turns(&[(0, 0), (1000, 0), v(30.0)]).len(), 1);
+        assert_eq!(split_at_sharp_turns(&[(0, 0), (1000, 0), v(20.0)]).len(), 2);
+    }
 
     #[test]
     fn clip_segment_through_rect_is_cut_at_the_edges() {

@@ -668,10 +668,7 @@ impl GripDrivenClub {
             delivery,
             stats: sol.stats,
             initial_grip_rates,
-            flexible_length_m: {
-                let m = self.assembly.mount();
-                self.assembly.shaft().length_m() - m.clamp_from_butt_m - m.hosel_insertion_m
-            },
+            flexible_length_m: self.assembly.flexible_length_m(),
         })
     }
 
