@@ -93,6 +93,11 @@ pub struct ExperimentArgs {
     /// ball_speed_mps, launch_angle_deg, backspin_rpm).
     #[arg(long, value_name = "COLUMNS", value_delimiter = ',')]
     plot: Vec<String>,
+    /// shaft-profile: the reference work's nested search instead of the joint one: for
+    /// every swing of the outer search (`--budget` swings) an inner CMA-ES search over the
+    /// five stiffness points with this many drives (a run costs about budget x this).
+    #[arg(long, value_name = "INNER_BUDGET")]
+    nested: Option<u64>,
     /// Use the reference timings instead of the stored best swing when the scenario gives
     /// no swing.timings.
     #[arg(long)]
@@ -117,6 +122,16 @@ impl Reporter for Bar {
 }
 
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
+    match args.nested {
+        Some(_) if args.name != Experiment::ShaftProfile => {
+            anyhow::bail!(
+                "--nested {}: only shaft-profile has a nested form",
+                args.nested.unwrap_or(0)
+            )
+        }
+        Some(0) => anyhow::bail!("--nested 0: the inner budget must be at least 1 drive"),
+        _ => {}
+    }
     let mut scenario = args.common.load_scenario()?;
     for w in scenario.warnings() {
         eprintln!("warning: {w}");
@@ -179,7 +194,13 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
             Experiment::FreeBody => free_body::run(&runner, args.deliveries.as_deref())?,
             Experiment::Loft => loft::run(&runner, args.deliveries.as_deref(), args.free_body)?,
             Experiment::Mass => mass::run(&runner)?,
-            Experiment::ShaftProfile => shaft_profile::run(&runner)?,
+            Experiment::ShaftProfile => shaft_profile::run_form(
+                &runner,
+                match args.nested {
+                    Some(inner_budget) => shaft_profile::Form::Nested { inner_budget },
+                    None => shaft_profile::Form::Joint,
+                },
+            )?,
             Experiment::Sweep => {
                 let param = args
                     .param

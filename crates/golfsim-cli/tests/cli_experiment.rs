@@ -316,6 +316,44 @@ fn shaft_profile_keeps_the_factors_within_their_bounds() {
 }
 
 #[test]
+fn shaft_profile_nested_runs_an_inner_search_per_swing_and_bad_nested_values_write_nothing() {
+    let (out, m) = run("shaft-profile", &["--budget", "4", "--nested", "3"]);
+    let r = read_json(&out.join("results.json"));
+    assert_eq!(r["search"]["form"], "nested");
+    assert_eq!(r["search"]["inner_budget"], 3);
+    assert_eq!(m["settings"]["search"]["form"], "nested");
+    let swings = r["evaluations"].as_u64().unwrap();
+    let drives = r["drives_this_session"].as_u64().unwrap();
+    // Every swing's inner search spends at least its budget, plus one for the best swing.
+    assert!(
+        drives >= 3 * (swings + 1),
+        "{drives} drives for {swings} swings"
+    );
+    for f in r["factors"].as_array().unwrap() {
+        assert!((0.5..=2.0).contains(&f.as_f64().unwrap()));
+    }
+    assert!(out.join("profile.csv").is_file());
+    for (name, nested, message) in [
+        ("shaft-profile", "0", "at least 1"),
+        ("mass", "3", "only shaft-profile"),
+    ] {
+        let dir = temp_dir("nested-bad").join(name);
+        let o = golfsim(&[
+            "experiment",
+            name,
+            "--quick",
+            "--nested",
+            nested,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert_ne!(o.status.code(), Some(0));
+        assert!(String::from_utf8_lossy(&o.stderr).contains(message));
+        assert!(!dir.exists(), "nothing written for a bad --nested");
+    }
+}
+
+#[test]
 fn sweep_sets_the_parameter_and_a_bad_path_writes_nothing() {
     let (out, m) = run(
         "sweep",

@@ -5,7 +5,10 @@
 //! checked positive at 201 points (a non-positive profile is infeasible); density, area and
 //! `GJ` unchanged. One joint search over the thirteen swing variables and the five points,
 //! warm started from the default swing and the original profile (factors 1). The nested
-//! form of the reference work is not implemented.
+//! form of the reference work is the option [`Form::Nested`]: the outer search is over the
+//! swing only and every swing's carry is the best of an inner search over the five points
+//! (CMA-ES, `inner_budget` drives, from factors 1), so a run costs about `budget x
+//! inner_budget` drives.
 //!
 //! Outputs: `profile.csv` and figure (original, optimal, bounds), `comparison.csv`
 //! (optimised minus default: delivery and launch), `results.json`.
@@ -18,7 +21,9 @@ use super::{
 };
 use crate::drive::DriveModel;
 use crate::golfer::timing::{SwingTimings, N_TIMINGS};
-use crate::optimize::{Evaluation, Objective, SearchSpace};
+use crate::optimize::{
+    optimize, Evaluation, Method, Objective, OptimizeParams, RunOptions, SearchSpace,
+};
 use crate::params::Scenario;
 use crate::plot::{Figure, Panel, Series};
 use crate::shaft::profile::{Interpolation, Profile, SplineProfile};
@@ -92,30 +97,147 @@ impl Objective for ProfileObjective<'_> {
         let Ok(model) = DriveModel::new(&scenario) else {
             return Evaluation::Infeasible { violation: 7.0 };
         };
-        match model.evaluate(&timings) {
-            Ok(o) if o.flight.carry_m.is_finite() => Evaluation::Feasible {
-                value: o.flight.carry_m.max(0.0),
-            },
-            Ok(_) => Evaluation::Infeasible { violation: 0.5 },
-            Err(d) => Evaluation::Infeasible {
-                violation: d.distance_from_feasible(),
-            },
-        }
+        drive_evaluation(&model, &timings)
     }
 }
 
-/// Runs E4.
+/// Carry of the drive of a fixed swing with the five factors of a point.
+struct FactorObjective<'s> {
+    base: &'s Scenario,
+    timings: SwingTimings,
+}
+
+impl Objective for FactorObjective<'_> {
+    fn evaluate(&self, x: &[f64]) -> Evaluation {
+        let Ok((scenario, _)) = with_factors(self.base, x) else {
+            return Evaluation::Infeasible { violation: 7.0 };
+        };
+        let Ok(model) = DriveModel::new(&scenario) else {
+            return Evaluation::Infeasible { violation: 7.0 };
+        };
+        drive_evaluation(&model, &self.timings)
+    }
+}
+
+fn drive_evaluation(model: &DriveModel, timings: &SwingTimings) -> Evaluation {
+    match model.evaluate(timings) {
+        Ok(o) if o.flight.carry_m.is_finite() => Evaluation::Feasible {
+            value: o.flight.carry_m.max(0.0),
+        },
+        Ok(_) => Evaluation::Infeasible { violation: 0.5 },
+        Err(d) => Evaluation::Infeasible {
+            violation: d.distance_from_feasible(),
+        },
+    }
+}
+
+/// The joint search (one search over swing and profile, the default) or the reference
+/// work's nested one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// One search over the thirteen swing variables and the five points.
+    Joint,
+    /// An outer search over the swing; for every swing an inner CMA-ES search over the five
+    /// points with this many drives, from factors 1.
+    Nested {
+        /// Drives of each inner search.
+        inner_budget: u64,
+    },
+}
+
+/// The nested form's outer objective: a swing's carry with its best profile.
+struct NestedObjective<'s> {
+    base: &'s Scenario,
+    inner: OptimizeParams,
+    /// Drives spent by the inner searches.
+    drives: std::sync::atomic::AtomicU64,
+}
+
+impl NestedObjective<'_> {
+    /// The inner search for `timings`: the best factors and their evaluation.
+    fn best_profile(&self, timings: SwingTimings) -> Option<(Vec<f64>, Evaluation)> {
+        let objective = FactorObjective {
+            base: self.base,
+            timings,
+        };
+        let mut space = SearchSpace {
+            variables: Vec::new(),
+        };
+        for n in POINT_NAMES {
+            space = space.add(n, 0.5, 2.0).ok()?;
+        }
+        let r = optimize(
+            &objective,
+            &space,
+            &self.inner,
+            Some(&[1.0; 5]),
+            RunOptions::default(),
+        )
+        .ok()?;
+        self.drives
+            .fetch_add(r.evaluations, std::sync::atomic::Ordering::Relaxed);
+        Some((r.best.x.clone(), r.best.evaluation))
+    }
+}
+
+impl Objective for NestedObjective<'_> {
+    fn evaluate(&self, x: &[f64]) -> Evaluation {
+        let mut t = [0.0; N_TIMINGS];
+        t.copy_from_slice(&x[..N_TIMINGS]);
+        self.best_profile(SwingTimings::from_vector(&t))
+            .map_or(Evaluation::Infeasible { violation: 7.0 }, |(_, e)| e)
+    }
+}
+
+/// The inner search's settings: local CMA-ES (sigma 0.1 of the unit box, population 8) from
+/// factors 1, seeded from the outer seed.
+fn inner_params(seed: u64, budget: u64) -> OptimizeParams {
+    OptimizeParams {
+        seed,
+        budget_evaluations: budget,
+        global_fraction: 0.0,
+        local: Method::CmaEs {
+            sigma: 0.1,
+            population: 8,
+        },
+        ..OptimizeParams::default()
+    }
+}
+
+/// Runs E4 in its default, joint form.
 pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
+    run_form(runner, Form::Joint)
+}
+
+/// Runs E4 in the given form.
+pub fn run_form(runner: &Runner, form: Form) -> Result<(Status, Value), ExperimentError> {
     let base = &runner.scenario;
     let timings0 = scenario_swing(base);
     let mut space = SearchSpace::swing();
-    for n in POINT_NAMES {
-        space = space.add(n, 0.5, 2.0)?;
+    if form == Form::Joint {
+        for n in POINT_NAMES {
+            space = space.add(n, 0.5, 2.0)?;
+        }
     }
-    let objective = ProfileObjective {
+    let joint = ProfileObjective {
         base,
         space: space.clone(),
         timings: timings0,
+    };
+    let nested = NestedObjective {
+        base,
+        inner: inner_params(
+            runner.optimize_params().seed,
+            match form {
+                Form::Nested { inner_budget } => inner_budget,
+                Form::Joint => 0,
+            },
+        ),
+        drives: Default::default(),
+    };
+    let objective: &dyn Objective = match form {
+        Form::Joint => &joint,
+        Form::Nested { .. } => &nested,
     };
     let mut warm = space.full_from_timings(&timings0);
     for w in warm.iter_mut().skip(N_TIMINGS) {
@@ -128,22 +250,39 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
     runner.set("drive_shaft", golfer_shaft.clone());
     runner.set("points", json!(POINT_NAMES));
     runner.set("bounds", json!([0.5, 2.0]));
+    let form_json = match form {
+        Form::Joint => json!({"form": "joint"}),
+        Form::Nested { inner_budget } => json!({
+            "form": "nested",
+            "inner_budget": inner_budget,
+            "inner": serde_json::to_value(&nested.inner).unwrap_or(Value::Null),
+        }),
+    };
+    runner.set("search", form_json.clone());
     runner.set(
         "optimize",
         serde_json::to_value(runner.optimize_params()).unwrap_or(Value::Null),
     );
-    let plan = json!({"budget": runner.optimize_params().budget_evaluations});
+    let plan = json!({"budget": runner.optimize_params().budget_evaluations, "search": form_json});
     let mut ck = match runner.load_checkpoint(&plan)? {
         Some(c) => c,
         None => runner.new_checkpoint(plan),
     };
-    let resume_it = ck.current.as_deref() == Some("joint");
-    ck.current = Some("joint".into());
+    let label = match form {
+        Form::Joint => "joint",
+        Form::Nested { .. } => "nested",
+    };
+    let resume_it = ck.current.as_deref() == Some(label);
+    ck.current = Some(label.into());
     runner.save_checkpoint(&ck)?;
-    runner
-        .reporter
-        .stage("E4 joint search (swing + five stiffness points)", 1);
-    let r = runner.optimise("joint", &objective, &space, Some(&warm), resume_it)?;
+    runner.reporter.stage(
+        match form {
+            Form::Joint => "E4 joint search (swing + five stiffness points)",
+            Form::Nested { .. } => "E4 nested search (swing; five stiffness points per swing)",
+        },
+        1,
+    );
+    let r = runner.optimise(label, objective, &space, Some(&warm), resume_it)?;
     if was_interrupted(&r) {
         return Ok((Status::Interrupted, json!({"evaluations": r.evaluations})));
     }
@@ -151,8 +290,18 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
     runner.save_checkpoint(&ck)?;
     runner.reporter.advance(1);
 
+    let (timings, factors) = match form {
+        Form::Joint => joint.split(&r.best.x),
+        Form::Nested { .. } => {
+            // The inner search again for the best swing (deterministic: the same factors).
+            let (timings, _) = joint.split(&r.best.x);
+            let (factors, _) = nested.best_profile(timings).ok_or_else(|| {
+                ExperimentError::Simulation("the inner search of the best swing failed".into())
+            })?;
+            (timings, factors)
+        }
+    };
     // The default (original shaft, default swing) and the optimum.
-    let (timings, factors) = objective.split(&r.best.x);
     let (best_scenario, coeffs) =
         with_factors(base, &factors).map_err(ExperimentError::Simulation)?;
     let default = DriveModel::new(base)?.evaluate(&timings0);
@@ -247,6 +396,11 @@ pub fn run(runner: &Runner) -> Result<(Status, Value), ExperimentError> {
         "default_carry_m": a[names.iter().position(|n| *n == "carry_m").unwrap_or(0)],
         "optimised_carry_m": b[names.iter().position(|n| *n == "carry_m").unwrap_or(0)],
         "evaluations": r.evaluations,
+        "drives_this_session": match form {
+            Form::Joint => r.evaluations,
+            Form::Nested { .. } => nested.drives.load(std::sync::atomic::Ordering::Relaxed),
+        },
+        "search": form_json,
         "stiffness_sensitivity_default_swing": sensitivity,
         "drive_shaft": golfer_shaft,
         "ei_enters_drive": ei_enters_drive,
