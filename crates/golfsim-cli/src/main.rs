@@ -160,7 +160,8 @@ fn defaults_toml() -> String {
          # (default: the standard atmosphere at altitude_m), ball.moment_of_inertia_kg_m2\n\
          # (default: a uniform sphere, 0.4 m r^2), ball.cover_mass_fraction (default: one\n\
          # density for the impact model's core and cover), golfer.address_shaft_angle_deg\n\
-         # (default: the club's static lie), swing.timings (default: the stored best swing\n\
+         # (default: the club's static lie), drive.max_shaft_deflection_fraction (default: not\n\
+         # checked), swing.timings (default: the stored best swing\n\
          # models/best_swing.toml if there is one, else the reference timings of 02-golfer.md:\n\
          # r, h_p, p_off_back_s, ts_off_back_s, a_off_back_s, w_on_back_s, w_off_back_s,\n\
          # p_off_down_s, ts_off_down_s, a_on_down_s, a_off_down_s, w_on_down_s, w_off_down_s).\n\n{}",

@@ -442,3 +442,47 @@ fn projecting_the_loop_past_3e_11_m_only_is_as_accurate_as_every_step_against_rt
         "{n_lazy} right-hand sides with the trigger, {n_every} projecting every step"
     );
 }
+
+#[test]
+fn the_shaft_over_deflected_discard_fires_past_its_limit_only_with_a_flexible_shaft() {
+    use golfsim::drive::DiscardReason;
+    use golfsim::impact::full_club::FullClubShaft;
+    use golfsim::shaft::RitzCounts;
+    let stored = Scenario::load(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/best_swing.toml").as_ref(),
+    )
+    .expect("models/best_swing.toml");
+    let best = stored.swing.timings.expect("stored timings");
+    let drive = |flexible: bool, limit: Option<f64>| {
+        model(|s| {
+            if flexible {
+                s.drive.shaft = FullClubShaft::Ritz;
+                s.club.shaft.coordinates = RitzCounts::parse("u0111").unwrap();
+            }
+            s.drive.max_shaft_deflection_fraction = limit;
+        })
+        .evaluate(&best)
+    };
+    // The rigid-club swing drives the u0111 shaft to about a quarter of its flexible length.
+    let free = drive(true, None).expect("feasible without the limit");
+    let loose = drive(true, Some(0.5)).expect("feasible under a 50 % limit");
+    assert_eq!(free.flight.carry_m, loose.flight.carry_m);
+    let d = drive(true, Some(0.1)).expect_err("discarded past 10 %");
+    let DiscardReason::ShaftOverDeflected {
+        peak_fraction,
+        max_fraction,
+        ..
+    } = d.reason
+    else {
+        panic!("wrong reason: {d}");
+    };
+    assert!(peak_fraction > 0.1 && peak_fraction < 0.5 && max_fraction == 0.1);
+    assert_eq!(d.code(), "shaft_over_deflected");
+    let g = d.distance_from_feasible();
+    assert!(
+        g > 0.25 && g < 0.5,
+        "graded below every earlier discard: {g}"
+    );
+    // A rigid club has no deflection to limit.
+    assert!(drive(false, Some(0.1)).is_ok());
+}

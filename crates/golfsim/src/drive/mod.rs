@@ -102,6 +102,17 @@ pub enum DiscardReason {
         /// The first failure's message.
         message: String,
     },
+    /// With `drive.max_shaft_deflection_fraction` set and a flexible shaft: before the best
+    /// strike the shaft's lead or droop exceeded that fraction of its flexible length (the
+    /// beam model's moderate-deflection range).
+    ShaftOverDeflected {
+        /// The largest |lead| or |droop| over the flexible length before the strike.
+        peak_fraction: f64,
+        /// When it happened [s].
+        time_s: f64,
+        /// The limit.
+        max_fraction: f64,
+    },
 }
 
 /// A discarded swing: the reason and how far it is from feasible.
@@ -130,7 +141,9 @@ impl Discard {
     /// how far the pipeline got, then by the size of the violation:
     /// simulation failed 6; no downswing 5; head too high `4 + s(excess / 0.1 m)`; ground
     /// contact `3 + s(depth / 0.1 m)`; too close `2 + s(shortfall / 0.1 m)`; face
-    /// `1 + s(excess / 10 deg)`; no valid strike 0.5; with `s(x) = x / (1 + x)`. An optimiser
+    /// `1 + s(excess / 10 deg)`; no valid strike 0.5; shaft over-deflected (found after the
+    /// strike) `0.25 (1 + s(excess / 0.1))`, the excess in fractions of the flexible length;
+    /// with `s(x) = x / (1 + x)`. An optimiser
     /// maximising carry can score a discarded swing as `-(scale * distance)`, worse than any
     /// feasible one.
     pub fn distance_from_feasible(&self) -> f64 {
@@ -151,6 +164,11 @@ impl Discard {
                 max_face_angle_deg,
             } => 1.0 + squash((best_face_angle_deg - max_face_angle_deg) / 10.0),
             DiscardReason::NoValidStrike { .. } => 0.5,
+            DiscardReason::ShaftOverDeflected {
+                peak_fraction,
+                max_fraction,
+                ..
+            } => 0.25 * (1.0 + squash((peak_fraction - max_fraction) / 0.1)),
         }
     }
 
@@ -164,6 +182,7 @@ impl Discard {
             DiscardReason::TooCloseToBody { .. } => "too_close_to_body",
             DiscardReason::FaceTooOpenOrClosed { .. } => "face_too_open_or_closed",
             DiscardReason::NoValidStrike { .. } => "no_valid_strike",
+            DiscardReason::ShaftOverDeflected { .. } => "shaft_over_deflected",
         }
     }
 }
@@ -209,6 +228,16 @@ impl std::fmt::Display for Discard {
             DiscardReason::NoValidStrike { message } => {
                 write!(f, "every candidate strike failed: {message}")
             }
+            DiscardReason::ShaftOverDeflected {
+                peak_fraction,
+                time_s,
+                max_fraction,
+            } => write!(
+                f,
+                "the shaft deflects {:.0} % of its flexible length at {time_s:.3} s before the strike, beyond the {:.0} % allowed (drive.max_shaft_deflection_fraction)",
+                100.0 * peak_fraction,
+                100.0 * max_fraction
+            ),
         }
     }
 }
@@ -807,6 +836,18 @@ impl DriveModel {
                 message: first_error.unwrap_or_else(|| "no candidate".into()),
             }));
         };
+        if let Some(max_fraction) = self.params.max_shaft_deflection_fraction {
+            if let Some(p) = peak_shaft_deflection(golfer, swing, best.t_s) {
+                let peak_fraction = p.peak_m / golfer.flexible_length_m;
+                if peak_fraction > max_fraction {
+                    return Err(discard(DiscardReason::ShaftOverDeflected {
+                        peak_fraction,
+                        time_s: p.time_s,
+                        max_fraction,
+                    }));
+                }
+            }
+        }
         Ok(DriveOutcome {
             timings: *timings,
             impact_time_s: best.t_s,
@@ -870,28 +911,21 @@ impl DriveModel {
     /// deflection (lead or droop, [`output::shaft_deflection`]) beyond 10 % of the shaft's
     /// flexible length leaves the moderate-deflection range of the beam's kinematics (second
     /// order in the slopes; docs/shaft.md), the same rule as the grip-driven runs. Empty for
-    /// a rigid club. Recomputes the swing's history (one kinematics pass per recorded step).
+    /// a rigid club. One kinematics pass per accepted step of the swing.
     pub fn shaft_deflection_warnings(&self, run: &DriveRun, t_stop: f64) -> Vec<String> {
         let length = run.golfer.flexible_length_m;
-        if length <= 0.0 {
+        let Some(p) = peak_shaft_deflection(&run.golfer, &run.swing, t_stop) else {
             return Vec::new();
-        }
-        let swing = self.swing_history(run, t_stop);
-        let deflections = self.shaft_deflections(run, &swing);
-        let (mut peak, mut at, mut which) = (0.0_f64, 0.0, "lead");
-        for (s, d) in swing.samples.iter().zip(&deflections) {
-            for (v, name) in [(d[0], "lead"), (d[1], "droop")] {
-                if v.abs() > peak {
-                    (peak, at, which) = (v.abs(), s.t_s, name);
-                }
-            }
-        }
-        let ratio = peak / length;
+        };
+        let ratio = p.peak_m / length;
         if ratio > 0.1 {
             vec![format!(
-                "peak shaft {which} {peak:.3} m at {at:.3} s is {:.0} % of the shaft's flexible \
+                "peak shaft {} {:.3} m at {:.3} s is {:.0} % of the shaft's flexible \
                  length {length:.3} m: beyond the moderate-deflection range of the beam model \
                  (10 %); the swing loads the shaft harder than the model is valid for",
+                p.which,
+                p.peak_m,
+                p.time_s,
                 100.0 * ratio
             )]
         } else {
@@ -970,6 +1004,51 @@ struct Best {
     impact: ImpactOutcome,
     flight: FlightOutcome,
     ball_centre_W: Vector3<f64>,
+}
+
+/// The largest hosel deflection of a flexible club over the swing's accepted steps before
+/// `t_stop`: |lead| or |droop| ([`output::shaft_deflection`]).
+struct PeakDeflection {
+    peak_m: f64,
+    time_s: f64,
+    which: &'static str,
+}
+
+/// [`PeakDeflection`] of the swing; `None` for a rigid club.
+fn peak_shaft_deflection(
+    golfer: &GolferModel,
+    swing: &DriveSwing,
+    t_stop: f64,
+) -> Option<PeakDeflection> {
+    if golfer.flexible_length_m <= 0.0 {
+        return None;
+    }
+    let mb = &golfer.multibody;
+    let nq = mb.nq();
+    let mut state = mb.state();
+    let mut scratch = mb.scratch();
+    let mut peak = PeakDeflection {
+        peak_m: 0.0,
+        time_s: 0.0,
+        which: "lead",
+    };
+    for (t, y) in swing.solution.samples.iter().filter(|(t, _)| *t <= t_stop) {
+        state.t = *t;
+        state.q.as_mut_slice().copy_from_slice(&y[..nq]);
+        state.v.as_mut_slice().copy_from_slice(&y[nq..]);
+        mb.kinematics(&state, &mut scratch);
+        let d = output::shaft_deflection(golfer, &scratch);
+        for (v, which) in [(d[0], "lead"), (d[1], "droop")] {
+            if v.abs() > peak.peak_m {
+                peak = PeakDeflection {
+                    peak_m: v.abs(),
+                    time_s: *t,
+                    which,
+                };
+            }
+        }
+    }
+    Some(peak)
 }
 
 struct Search<'a, 'b> {

@@ -44,6 +44,12 @@ pub struct DriveParams {
     /// 200-300 rpm of side spin per degree of face-to-path a 10 deg face gives 2000-3000
     /// rpm, a shot that no aim brings back to the fairway. A choice, not a measurement.
     pub max_face_angle_deg: f64,
+    /// With a flexible shaft: discard a swing whose shaft's lead or droop exceeds this
+    /// fraction of the flexible length before the best strike (`shaft_over_deflected`).
+    /// Default none (not checked; `golfsim drive` still warns beyond 0.1, the beam model's
+    /// moderate-deflection range, docs/shaft.md). 0.1 keeps an optimisation inside it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_shaft_deflection_fraction: Option<f64>,
     /// Candidate strike instants sampled uniformly over each feasible interval before the
     /// refinement. Default 4: on 90 swings around the stored optimum (spreads 0.02-0.1 of the
     /// unit box) 3, 4, 5 and 6 samples all found the best carry of a 24-sample, 2e-6 s
@@ -96,6 +102,7 @@ impl Default for DriveParams {
             tee_depth_m: 0.0,
             min_ball_distance_m: 0.45,
             max_face_angle_deg: 10.0,
+            max_shaft_deflection_fraction: None,
             candidate_samples: 4,
             candidate_time_tolerance_s: 2e-5,
             strike: StrikeModel::Attached,
@@ -125,6 +132,9 @@ impl DriveParams {
         v.within(&p("tee_depth_m"), self.tee_depth_m, 0.0, self.longest_tee_m);
         v.finite(&p("min_ball_distance_m"), self.min_ball_distance_m);
         v.strictly_within(&p("max_face_angle_deg"), self.max_face_angle_deg, 0.0, 90.0);
+        if let Some(f) = self.max_shaft_deflection_fraction {
+            v.strictly_within(&p("max_shaft_deflection_fraction"), f, 0.0, 1.0);
+        }
         if self.candidate_samples < 2 {
             v.push(
                 p("candidate_samples"),
