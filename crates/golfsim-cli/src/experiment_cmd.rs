@@ -123,11 +123,8 @@ impl Reporter for Bar {
 
 pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
     match args.nested {
-        Some(_) if args.name != Experiment::ShaftProfile => {
-            anyhow::bail!(
-                "--nested {}: only shaft-profile has a nested form",
-                args.nested.unwrap_or(0)
-            )
+        Some(n) if args.name != Experiment::ShaftProfile => {
+            anyhow::bail!("--nested {n}: only shaft-profile has a nested form")
         }
         Some(0) => anyhow::bail!("--nested 0: the inner budget must be at least 1 drive"),
         _ => {}

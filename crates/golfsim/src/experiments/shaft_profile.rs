@@ -91,13 +91,11 @@ impl Objective for ProfileObjective<'_> {
     fn evaluate(&self, x: &[f64]) -> Evaluation {
         debug_assert_eq!(x.len(), self.space.len());
         let (timings, factors) = self.split(x);
-        let Ok((scenario, _)) = with_factors(self.base, &factors) else {
-            return Evaluation::Infeasible { violation: 7.0 };
-        };
-        let Ok(model) = DriveModel::new(&scenario) else {
-            return Evaluation::Infeasible { violation: 7.0 };
-        };
-        drive_evaluation(&model, &timings)
+        FactorObjective {
+            base: self.base,
+            timings,
+        }
+        .evaluate(&factors)
     }
 }
 
@@ -115,19 +113,15 @@ impl Objective for FactorObjective<'_> {
         let Ok(model) = DriveModel::new(&scenario) else {
             return Evaluation::Infeasible { violation: 7.0 };
         };
-        drive_evaluation(&model, &self.timings)
-    }
-}
-
-fn drive_evaluation(model: &DriveModel, timings: &SwingTimings) -> Evaluation {
-    match model.evaluate(timings) {
-        Ok(o) if o.flight.carry_m.is_finite() => Evaluation::Feasible {
-            value: o.flight.carry_m.max(0.0),
-        },
-        Ok(_) => Evaluation::Infeasible { violation: 0.5 },
-        Err(d) => Evaluation::Infeasible {
-            violation: d.distance_from_feasible(),
-        },
+        match model.evaluate(&self.timings) {
+            Ok(o) if o.flight.carry_m.is_finite() => Evaluation::Feasible {
+                value: o.flight.carry_m.max(0.0),
+            },
+            Ok(_) => Evaluation::Infeasible { violation: 0.5 },
+            Err(d) => Evaluation::Infeasible {
+                violation: d.distance_from_feasible(),
+            },
+        }
     }
 }
 

@@ -36,8 +36,8 @@ use crate::error::Validator;
 use crate::flight::Launch;
 use crate::golfer::club::ClubHandle;
 use crate::multibody::{
-    diagonal_inertia, BodyDescription, FlexibleBodySpec, ForceContext, ForceElement, ForceOutput,
-    Inputs, JointDescription, JointKind, Kinematics, Multibody, MultibodyDescription,
+    diagonal_inertia, BodyDescription, DenseW, FlexibleBodySpec, ForceContext, ForceElement,
+    ForceOutput, Inputs, JointDescription, JointKind, Kinematics, Multibody, MultibodyDescription,
     MultibodyError, MultibodySystem, Scratch, State, WORLD,
 };
 use crate::ode::{self, OdeSystem, Record, SolverOptions, StopReason};
@@ -109,9 +109,9 @@ pub struct AttachedImpact {
     hosel: Option<Hosel>,
     host_nq: usize,
     host_nv: usize,
-    /// The flexible bodies' elastic damping for the Rosenbrock-W solver: `(v_offset, C)`
-    /// with `C = -dQ/d eta'` (`n_e x n_e`) of each body's generalised forces.
-    elastic_damping: Vec<(usize, DMatrix<f64>)>,
+    /// The flexible bodies' elastic damping for the Rosenbrock-W solver
+    /// ([`Multibody::elastic_damping`], `nv x nv`); `None` for a rigid host.
+    elastic_damping: Option<DMatrix<f64>>,
 }
 
 impl std::fmt::Debug for AttachedImpact {
@@ -419,7 +419,7 @@ impl AttachedImpact {
     /// `flexible_*` ones if the host has flexible bodies, else `method`, `rtol`, `atol`.
     pub fn integration(&self) -> (ode::Method, f64, f64) {
         let s = &self.solver;
-        if self.elastic_damping.is_empty() {
+        if self.elastic_damping.is_none() {
             (s.method, s.rtol, s.atol)
         } else {
             (s.flexible_method, s.flexible_rtol, s.flexible_atol)
@@ -706,16 +706,8 @@ struct WSolver {
     active: bool,
     /// Whether the contact's rank-3 part is in `J` at this step.
     contact: bool,
-    /// The dense path (flexible bodies): `M`, `S`, the LU of `M + h gamma S` and its
-    /// `h gamma` (NaN: not factored).
-    dense: bool,
-    mass: DMatrix<f64>,
-    stiff: DMatrix<f64>,
-    lu: DMatrix<f64>,
-    pivots: Vec<usize>,
-    lu_h_gamma: f64,
-    lu_ok: bool,
-    work: Vec<f64>,
+    /// The dense path (flexible bodies): `M`, `S` and the LU of `M + h gamma S`.
+    dense: Option<DenseW>,
     /// `G`, row-major (3 x nv).
     g: Vec<f64>,
     /// `U = M^-1 G^T`, column-major (nv x 3).
@@ -729,18 +721,10 @@ struct WSolver {
 
 impl WSolver {
     fn new(nv: usize, n: usize, dense: bool) -> Self {
-        let size = if dense { nv } else { 0 };
         Self {
             active: false,
             contact: false,
-            dense,
-            mass: DMatrix::zeros(size, size),
-            stiff: DMatrix::zeros(size, size),
-            lu: DMatrix::zeros(size, size),
-            pivots: vec![0; size],
-            lu_h_gamma: f64::NAN,
-            lu_ok: false,
-            work: vec![0.0; size],
+            dense: dense.then(|| DenseW::new(nv)),
             g: vec![0.0; 3 * nv],
             u: vec![0.0; 3 * nv],
             d: Matrix3::zeros(),
@@ -772,7 +756,7 @@ impl<'m> ImpactSystem<'m> {
             w: WSolver::new(
                 mb.nv(),
                 mb.nq() + mb.nv() + QUADRATURES,
-                !impact.elastic_damping.is_empty(),
+                impact.elastic_damping.is_some(),
             ),
         }
     }
@@ -892,11 +876,11 @@ impl OdeSystem for ImpactSystem<'_> {
                     w.g[r * nv + c] = g;
                     w.u[r * nv + c] = g;
                 }
-                if !w.dense {
+                if w.dense.is_none() {
                     mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
                 }
             }
-            if !w.dense {
+            if w.dense.is_none() {
                 let mut a = Matrix3::zeros();
                 for i in 0..3 {
                     for j in 0..3 {
@@ -907,14 +891,10 @@ impl OdeSystem for ImpactSystem<'_> {
             }
             w.contact = true;
         }
-        if w.dense {
+        if let (Some(dw), Some(c)) = (w.dense.as_mut(), impact.elastic_damping.as_ref()) {
             // S = C (elastic rates) - G^T D G (contact), M from the last evaluation.
-            w.mass.copy_from(scratch.mass_matrix());
-            w.stiff.fill(0.0);
-            for (o, c) in &impact.elastic_damping {
-                let ne = c.nrows();
-                w.stiff.view_mut((*o, *o), (ne, ne)).copy_from(c);
-            }
+            dw.mass.copy_from(scratch.mass_matrix());
+            dw.stiff.copy_from(c);
             if w.contact {
                 for i in 0..nv {
                     for j in 0..nv {
@@ -923,11 +903,11 @@ impl OdeSystem for ImpactSystem<'_> {
                             let dgr: f64 = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
                             dg += w.g[r * nv + i] * dgr;
                         }
-                        w.stiff[(i, j)] -= dg;
+                        dw.stiff[(i, j)] -= dg;
                     }
                 }
             }
-            w.lu_h_gamma = f64::NAN;
+            dw.invalidate();
             w.active = true;
         } else {
             w.active = w.contact;
@@ -943,23 +923,8 @@ impl OdeSystem for ImpactSystem<'_> {
         let mb = &self.impact.multibody;
         let (nq, nv) = (mb.nq(), mb.nv());
         let bv = &mut b[nq..nq + nv];
-        if w.dense {
-            if w.lu_h_gamma != h_gamma {
-                w.lu.copy_from(&w.mass);
-                for (l, st) in w.lu.iter_mut().zip(w.stiff.iter()) {
-                    *l += h_gamma * st;
-                }
-                w.lu_ok = ode::lu::factor(&mut w.lu, &mut w.pivots);
-                w.lu_h_gamma = h_gamma;
-            }
-            if !w.lu_ok {
-                return;
-            }
-            for i in 0..nv {
-                w.work[i] = (0..nv).map(|j| w.mass[(i, j)] * bv[j]).sum();
-            }
-            ode::lu::solve(&w.lu, &w.pivots, &mut w.work);
-            bv.copy_from_slice(&w.work);
+        if let Some(dw) = w.dense.as_mut() {
+            dw.solve(h_gamma, bv);
             return;
         }
         let mut gb = Vector3::zeros();

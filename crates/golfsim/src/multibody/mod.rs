@@ -50,6 +50,7 @@ pub use forces::{
 pub use model::{Body, JointKinematics, JointModel, Multibody, PointConstraint};
 pub use spatial::{Force, Inertia, Motion, Transform};
 pub use spline::{CubicSpline, PoseSample, PoseSpline, PoseSplineDescription, PoseTrajectory};
+pub(crate) use system::DenseW;
 pub use system::{DriftReport, MultibodyEvent, MultibodyEventFn, MultibodySystem};
 
 /// Errors of the multibody engine.

@@ -772,34 +772,34 @@ impl Multibody {
         }
         Ok((b.q_offset + k, b.v_offset + k))
     }
-    /// `(v_offset, C)` for each flexible body, `C = -dQ/d eta'` (`n_e x n_e`) of its
-    /// generalised forces by unit differences at rest: exact when the forces are linear in
-    /// the rates (the Ritz beam's `-(K eta + beta K eta')`), otherwise a Jacobian
+    /// The flexible bodies' elastic damping `C = -dQ/d eta'` of their generalised forces,
+    /// `nv x nv` (each body's `n_e x n_e` block at its velocity offset, zero elsewhere), by
+    /// unit differences at rest; `None` without flexible bodies. Exact when the forces are
+    /// linear in the rates (the Ritz beam's `-(K eta + beta K eta')`), otherwise a Jacobian
     /// approximation, as the Rosenbrock-W solvers that use it allow
     /// ([`MultibodySystem`](super::MultibodySystem), the attached impact). The stiff part of
     /// a flexible club: its overdamped torsion modes relax at about `beta omega^2`.
-    pub fn elastic_damping(&self) -> Vec<(usize, DMatrix<f64>)> {
-        self.bodies
-            .iter()
-            .filter_map(|b| b.flexible.as_ref())
-            .map(|f| {
-                let n = f.n_e;
-                let eta = vec![0.0; n];
-                let mut rate = vec![0.0; n];
-                let (mut base, mut out) = (vec![0.0; n], vec![0.0; n]);
-                f.model.generalized_forces(&eta, &rate, &mut base);
-                let mut c = DMatrix::zeros(n, n);
-                for j in 0..n {
-                    rate[j] = 1.0;
-                    f.model.generalized_forces(&eta, &rate, &mut out);
-                    rate[j] = 0.0;
-                    for i in 0..n {
-                        c[(i, j)] = -(out[i] - base[i]);
-                    }
+    pub fn elastic_damping(&self) -> Option<DMatrix<f64>> {
+        if !self.has_flexible_bodies() {
+            return None;
+        }
+        let mut c = DMatrix::zeros(self.nv(), self.nv());
+        for f in self.bodies.iter().filter_map(|b| b.flexible.as_ref()) {
+            let (n, o) = (f.n_e, f.v_offset);
+            let eta = vec![0.0; n];
+            let mut rate = vec![0.0; n];
+            let (mut base, mut out) = (vec![0.0; n], vec![0.0; n]);
+            f.model.generalized_forces(&eta, &rate, &mut base);
+            for j in 0..n {
+                rate[j] = 1.0;
+                f.model.generalized_forces(&eta, &rate, &mut out);
+                rate[j] = 0.0;
+                for i in 0..n {
+                    c[(o + i, o + j)] = -(out[i] - base[i]);
                 }
-                (f.v_offset, c)
-            })
-            .collect()
+            }
+        }
+        Some(c)
     }
 
     /// Whether any body is flexible.

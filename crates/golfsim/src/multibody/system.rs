@@ -1,6 +1,6 @@
 //! The [`OdeSystem`] adapter: a multibody model integrated with state `y = (q, v)`.
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use crate::ode::{EventDirection, OdeSystem};
 
@@ -52,48 +52,70 @@ pub struct MultibodySystem<'m> {
     events: Vec<MultibodyEvent>,
     drift: DriftReport,
     error: Option<MultibodyError>,
-    /// The structured `W` of the Rosenbrock-W method for a model with flexible bodies.
-    w: Option<ElasticW>,
+    /// The structured `W` of the Rosenbrock-W method for a model with flexible bodies
+    /// (`S` = their elastic damping; loop constraints are left out of `W`).
+    w: Option<DenseW>,
+    /// Right-hand side buffer for `prepare_w`.
+    w_dydt: Vec<f64>,
     /// Whether the scratch holds the forward dynamics (mass matrix) of `state`.
     rhs_fresh: bool,
 }
 
-/// `W = I - h gamma J` with `J` only the flexible bodies' elastic damping,
-/// `dvdot/dv = -M^-1 C` (`C` of [`Multibody::elastic_damping`], padded to `nv x nv`; every
-/// other block zero, as a W-method allows): `W_v = M^-1 (M + h gamma C)`, so
-/// `x_v = (M + h gamma C)^-1 M b_v`, one LU per step (the stages share `h gamma`). The mass
-/// matrix is the one of the step's first evaluation; loop constraints are left out of `W`.
-struct ElasticW {
-    damping: nalgebra::DMatrix<f64>,
-    mass: nalgebra::DMatrix<f64>,
-    lu: nalgebra::DMatrix<f64>,
+/// The velocity block of a Rosenbrock-W method's `W = I - h gamma J` when the stiff part of
+/// `dvdot/dv` is `-M^-1 S`: `W_v = M^-1 (M + h gamma S)`, so `x_v = (M + h gamma S)^-1 M b_v`;
+/// one LU of the `nv x nv` matrix per `h gamma` (the stages of a step share it). Used with
+/// `S = C`, the flexible bodies' elastic damping ([`Multibody::elastic_damping`]), by
+/// [`MultibodySystem`], and with `S = C - G^T D G` (plus the contact) by the attached impact.
+pub(crate) struct DenseW {
+    /// `M`, the mass matrix of the step's first evaluation.
+    pub mass: DMatrix<f64>,
+    /// `S`.
+    pub stiff: DMatrix<f64>,
+    lu: DMatrix<f64>,
     pivots: Vec<usize>,
+    /// The `h gamma` of `lu` (NaN: not factored).
     h_gamma: f64,
     ok: bool,
     work: Vec<f64>,
 }
 
-impl ElasticW {
-    fn new(model: &Multibody) -> Option<Self> {
-        let blocks = model.elastic_damping();
-        if blocks.is_empty() {
-            return None;
-        }
-        let nv = model.nv();
-        let mut damping = nalgebra::DMatrix::zeros(nv, nv);
-        for (o, c) in &blocks {
-            let n = c.nrows();
-            damping.view_mut((*o, *o), (n, n)).copy_from(c);
-        }
-        Some(Self {
-            damping,
-            mass: nalgebra::DMatrix::zeros(nv, nv),
-            lu: nalgebra::DMatrix::zeros(nv, nv),
+impl DenseW {
+    /// Zero `M` and `S` of size `nv`.
+    pub fn new(nv: usize) -> Self {
+        Self {
+            mass: DMatrix::zeros(nv, nv),
+            stiff: DMatrix::zeros(nv, nv),
+            lu: DMatrix::zeros(nv, nv),
             pivots: vec![0; nv],
             h_gamma: f64::NAN,
             ok: false,
             work: vec![0.0; nv],
-        })
+        }
+    }
+
+    /// Forgets the factorisation (after `mass` or `stiff` changed).
+    pub fn invalidate(&mut self) {
+        self.h_gamma = f64::NAN;
+    }
+
+    /// `b_v <- (M + h gamma S)^-1 M b_v`; leaves `b_v` as it is if the matrix is singular.
+    pub fn solve(&mut self, h_gamma: f64, bv: &mut [f64]) {
+        if self.h_gamma != h_gamma {
+            self.lu.copy_from(&self.mass);
+            for (l, st) in self.lu.iter_mut().zip(self.stiff.iter()) {
+                *l += h_gamma * st;
+            }
+            self.ok = crate::ode::lu::factor(&mut self.lu, &mut self.pivots);
+            self.h_gamma = h_gamma;
+        }
+        if !self.ok {
+            return;
+        }
+        for (i, x) in self.work.iter_mut().enumerate() {
+            *x = (0..bv.len()).map(|j| self.mass[(i, j)] * bv[j]).sum();
+        }
+        crate::ode::lu::solve(&self.lu, &self.pivots, &mut self.work);
+        bv.copy_from_slice(&self.work);
     }
 }
 
@@ -110,7 +132,12 @@ impl<'m> MultibodySystem<'m> {
             events: Vec::new(),
             drift: DriftReport::default(),
             error: None,
-            w: ElasticW::new(model),
+            w: model.elastic_damping().map(|c| {
+                let mut w = DenseW::new(model.nv());
+                w.stiff = c;
+                w
+            }),
+            w_dydt: Vec::new(),
             rhs_fresh: false,
         }
     }
@@ -209,38 +236,23 @@ impl OdeSystem for MultibodySystem<'_> {
             && y[..nq] == *self.state.q.as_slice()
             && y[nq..] == *self.state.v.as_slice();
         if !same {
-            let mut dydt = vec![0.0; y.len()];
+            let mut dydt = std::mem::take(&mut self.w_dydt);
+            dydt.resize(y.len(), 0.0);
             self.rhs(t, y, &mut dydt);
+            self.w_dydt = dydt;
         }
         let mass = self.scratch.mass_matrix();
         let w = self.w.as_mut().expect("checked above");
         w.mass.copy_from(mass);
-        w.h_gamma = f64::NAN;
+        w.invalidate();
         true
     }
 
     fn solve_w(&mut self, h_gamma: f64, b: &mut [f64]) {
         let nq = self.model.nq();
-        let Some(w) = self.w.as_mut() else {
-            return;
-        };
-        if w.h_gamma != h_gamma {
-            w.lu.copy_from(&w.mass);
-            for (l, c) in w.lu.iter_mut().zip(w.damping.iter()) {
-                *l += h_gamma * c;
-            }
-            w.ok = crate::ode::lu::factor(&mut w.lu, &mut w.pivots);
-            w.h_gamma = h_gamma;
+        if let Some(w) = self.w.as_mut() {
+            w.solve(h_gamma, &mut b[nq..]);
         }
-        if !w.ok {
-            return;
-        }
-        let bv = &mut b[nq..];
-        for (i, x) in w.work.iter_mut().enumerate() {
-            *x = (0..bv.len()).map(|j| w.mass[(i, j)] * bv[j]).sum();
-        }
-        crate::ode::lu::solve(&w.lu, &w.pivots, &mut w.work);
-        bv.copy_from_slice(&w.work);
     }
 
     fn event_count(&self) -> usize {
