@@ -36,7 +36,11 @@ fn model(strike: StrikeModel) -> DriveModel {
 }
 
 fn breakdown(name: &str, m: &DriveModel, t: &SwingTimings) {
-    let n = 5;
+    // Warm up (caches, allocator) before the measured runs.
+    for _ in 0..3 {
+        black_box(m.evaluate_profiled(t).0.is_ok());
+    }
+    let n = 30;
     let mut sum = PhaseTimes::default();
     for _ in 0..n {
         let (r, p) = m.evaluate_profiled(t);

@@ -162,6 +162,32 @@ fn activation_timing_limits_and_smooth_onset() {
 }
 
 #[test]
+fn saturated_onset_shortcut_is_exactly_the_formula_past_40_time_constants() {
+    // Past 40 tau the generator skips the exponential and returns 1: the formula
+    // (1 - exp(-x/tau))^n gives exactly 1.0 there in double precision (exp(-40) = 4.2e-18,
+    // below half an ulp of 1), so the shortcut changes no bit. Checked on the formula
+    // itself, not on the shortcut: the onset term long after switch-on, off never reached.
+    let sw = SwitchTimes {
+        on_s: 0.0,
+        off_s: 1e9,
+    };
+    for tau in [0.002, 0.020, 0.040, 0.1] {
+        for k in 0..2000 {
+            let z = 40.0 + k as f64 * 0.01;
+            assert_eq!(
+                (-(-z).exp_m1()).powi(3),
+                1.0,
+                "formula at {z} time constants"
+            );
+            assert_eq!(activation(z * tau, &sw, tau, tau, 3.0), 1.0);
+        }
+        // Just below the threshold the formula is still used and still 1 - tiny.
+        let below = activation(39.0 * tau, &sw, tau, tau, 3.0);
+        assert!((1.0 - below).abs() < 1e-15, "39 tau: {below}");
+    }
+}
+
+#[test]
 fn generator_never_switches_on_when_off_not_after_on() {
     let table = GeneratorTable::default();
     for (on, off) in [(0.9, 0.9), (0.95, 0.85)] {

@@ -91,11 +91,17 @@ impl DriveSwingSystem<'_> {
     /// grip (the undeflected club: the shaft's vibration does not make a lowest point),
     /// ball-bottom height)`.
     fn measures(&mut self, t: f64, y: &[f64]) -> (f64, f64, f64) {
-        let nq = self.model.multibody.nq();
-        self.state.t = t;
-        self.state.q.as_mut_slice().copy_from_slice(&y[..nq]);
-        self.state.v.as_mut_slice().copy_from_slice(&y[nq..]);
-        let c = self.model.club_kinematics(&self.state, &mut self.scratch);
+        // At a step's end the last stage's kinematics are usually those of (t, y).
+        let c = match self.inner.scratch_at(t, y) {
+            Some(fresh) => self.model.club_kinematics_from(fresh),
+            None => {
+                let nq = self.model.multibody.nq();
+                self.state.t = t;
+                self.state.q.as_mut_slice().copy_from_slice(&y[..nq]);
+                self.state.v.as_mut_slice().copy_from_slice(&y[nq..]);
+                self.model.club_kinematics(&self.state, &mut self.scratch)
+            }
+        };
         let b = ball_at_face(self.model, &c, self.ball_radius_m).bottom_m;
         (
             c.club_angular_velocity_W

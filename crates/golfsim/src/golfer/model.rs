@@ -663,30 +663,66 @@ pub fn passive_potential_j(p: &PassiveJoint, q_rad: f64) -> f64 {
 
 /// The six joint torques (generators + passive) as one force element, with the passive
 /// elastic potential for energy balances. Evaluates [`GolferTorques::joint_torque_nm`], the
-/// same law as [`GolferTorques::joint_torque_law`]. Allocation-free.
+/// same law as [`GolferTorques::joint_torque_law`], to the last bit, but computes each
+/// distinct activation once per evaluation: generators that switch together with the same
+/// time constants (the torso and the two shoulder components, by the "TS" assumption of
+/// 02-golfer.md) share it. Allocation-free.
 #[derive(Clone, Copy, Debug)]
 pub struct GolferJointTorques {
-    /// The torques.
-    pub torques: GolferTorques,
-    /// The coordinates, `[dof.index()]`.
-    pub dofs: [Coordinate; 6],
+    torques: GolferTorques,
+    dofs: [Coordinate; 6],
+    /// `[dof][phase]` -> the `(dof, phase)` of the first generator (in `Dof::ALL`, backswing
+    /// first) with the same activation at every instant.
+    activation_source: [[(usize, usize); 2]; 6],
 }
 
 impl GolferJointTorques {
     /// For `model` with `torques`.
     pub fn new(model: &GolferModel, torques: GolferTorques) -> Self {
+        let g = &torques.generators.generators;
+        let mut activation_source = [[(0, 0); 2]; 6];
+        for d in 0..6 {
+            for p in 0..2 {
+                activation_source[d][p] = (0..=d)
+                    .flat_map(|e| (0..2).map(move |q| (e, q)))
+                    .find(|&(e, q)| g[e][q].shares_activation_with(&g[d][p]))
+                    .expect("a generator shares its own activation");
+            }
+        }
         Self {
             torques,
             dofs: model.dofs,
+            activation_source,
         }
+    }
+
+    /// The torques.
+    pub fn torques(&self) -> &GolferTorques {
+        &self.torques
     }
 }
 
 impl ForceElement for GolferJointTorques {
     fn apply(&self, c: &ForceContext, out: &mut ForceOutput) {
+        let g = &self.torques.generators.generators;
+        let mut activation = [[0.0; 2]; 6];
+        for d in 0..6 {
+            for p in 0..2 {
+                let (e, q) = self.activation_source[d][p];
+                activation[d][p] = if (e, q) == (d, p) {
+                    g[d][p].activation(c.t)
+                } else {
+                    activation[e][q]
+                };
+            }
+        }
         for dof in Dof::ALL {
-            let k = self.dofs[dof.index()];
-            let tau = self.torques.joint_torque_nm(dof, c.t, c.q[k.q], c.v[k.v]);
+            let d = dof.index();
+            let k = self.dofs[d];
+            let (q, dq) = (c.q[k.q], c.v[k.v]);
+            let active = g[d][0].torque_at_activation_nm(activation[d][0], dq)
+                + g[d][1].torque_at_activation_nm(activation[d][1], dq);
+            let tau = active + self.torques.passive_torque_nm(dof, q, dq);
             out.add_generalized(k.v, tau);
         }
     }

@@ -224,11 +224,18 @@ impl GeneratorTable {
     }
 }
 
+/// Past this many time constants `1 - exp(-x/tau)` is 1 in double precision
+/// (`exp(-40) = 4.2e-18`, below half an ulp of 1), so the onset term is exactly 1.
+const SATURATED_TIME_CONSTANTS: f64 = 40.0;
+
 /// The onset term `(1 - exp(-x/tau))^n H(x)`.
 #[inline]
 fn onset(x_s: f64, tau_s: f64, n: f64) -> f64 {
     if x_s <= 0.0 {
         0.0
+    } else if x_s > SATURATED_TIME_CONSTANTS * tau_s {
+        // The value the formula gives there, without the exponential.
+        1.0
     } else {
         let base = -(-x_s / tau_s).exp_m1();
         // An integer exponent (the default 3) by multiplication: the same value to an ulp
@@ -362,21 +369,41 @@ impl MuscleGenerator {
     /// Isometric torque magnitude `T_iso(t)` [N m] (>= 0).
     #[inline]
     pub fn isometric_torque_nm(&self, t_s: f64) -> f64 {
-        self.max_torque_nm
-            * activation(
-                t_s,
-                &self.switch,
-                self.tau_act_s,
-                self.tau_deact_s,
-                self.exponent,
-            )
+        self.max_torque_nm * self.activation(t_s)
     }
 
     /// Signed joint torque [N m] at time `t_s` and joint velocity `dq_radps` (positive =
     /// downswing direction).
     #[inline]
     pub fn torque_nm(&self, t_s: f64, dq_radps: f64) -> f64 {
-        let iso = self.isometric_torque_nm(t_s);
+        self.torque_at_activation_nm(self.activation(t_s), dq_radps)
+    }
+
+    /// The activation `T_iso(t) / T_max` [-] at `t_s`.
+    #[inline]
+    pub fn activation(&self, t_s: f64) -> f64 {
+        activation(
+            t_s,
+            &self.switch,
+            self.tau_act_s,
+            self.tau_deact_s,
+            self.exponent,
+        )
+    }
+
+    /// Whether `other` has the same activation at every instant (the same switching times,
+    /// time constants and exponent), so that one evaluation serves both.
+    pub fn shares_activation_with(&self, other: &MuscleGenerator) -> bool {
+        self.switch == other.switch
+            && self.tau_act_s == other.tau_act_s
+            && self.tau_deact_s == other.tau_deact_s
+            && self.exponent == other.exponent
+    }
+
+    /// [`MuscleGenerator::torque_nm`] from the activation `a` [-] at that instant.
+    #[inline]
+    pub fn torque_at_activation_nm(&self, a: f64, dq_radps: f64) -> f64 {
+        let iso = self.max_torque_nm * a;
         if iso == 0.0 {
             return 0.0;
         }

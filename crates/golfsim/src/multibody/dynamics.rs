@@ -1479,4 +1479,13 @@ impl Scratch {
     pub fn constraint_jacobian(&self) -> &DMatrix<f64> {
         &self.jacobian
     }
+    /// The largest loop-constraint residuals of the last forward dynamics (or
+    /// [`Multibody::constraint_residual`]): the same numbers as `constraint_residual` at that
+    /// state, without recomputing the kinematics.
+    pub fn last_constraint_residual(&self) -> ConstraintResidual {
+        ConstraintResidual {
+            position_m: self.residual.amax(),
+            velocity_mps: self.residual_rate.amax(),
+        }
+    }
 }

@@ -178,6 +178,18 @@ impl<'m> MultibodySystem<'m> {
     pub fn scratch(&self) -> &Scratch {
         &self.scratch
     }
+    /// The scratch if the last right-hand side was evaluated at exactly `(t, y)` and nothing
+    /// has touched it since: it then holds that state's kinematics, and with loop
+    /// constraints their residuals and rates. Lets a wrapper's events and post-step checks
+    /// at the step's end reuse the last stage instead of recomputing the kinematics.
+    pub fn scratch_at(&self, t: f64, y: &[f64]) -> Option<&Scratch> {
+        let nq = self.model.nq();
+        let same = self.rhs_fresh
+            && t == self.state.t
+            && y[..nq] == *self.state.q.as_slice()
+            && y[nq..] == *self.state.v.as_slice();
+        same.then_some(&self.scratch)
+    }
 
     fn load(&mut self, t: f64, y: &[f64]) {
         self.rhs_fresh = false;
@@ -230,12 +242,7 @@ impl OdeSystem for MultibodySystem<'_> {
         if self.w.is_none() {
             return false;
         }
-        let nq = self.model.nq();
-        let same = self.rhs_fresh
-            && t == self.state.t
-            && y[..nq] == *self.state.q.as_slice()
-            && y[nq..] == *self.state.v.as_slice();
-        if !same {
+        if self.scratch_at(t, y).is_none() {
             let mut dydt = std::mem::take(&mut self.w_dydt);
             dydt.resize(y.len(), 0.0);
             self.rhs(t, y, &mut dydt);
@@ -275,12 +282,22 @@ impl OdeSystem for MultibodySystem<'_> {
     }
 
     fn after_step(&mut self, t: f64, y: &mut [f64]) -> bool {
-        self.load(t, y);
+        // The residuals at (t, y): from the last stage's evaluation when it was at this state
+        // (an explicit method's last stage, first same as last), else recomputed.
+        let fresh = self.scratch_at(t, y).is_some();
+        let residual = |sys: &mut Self| {
+            if fresh {
+                sys.scratch.last_constraint_residual()
+            } else {
+                sys.model.constraint_residual(&sys.state, &mut sys.scratch)
+            }
+        };
+        if !fresh {
+            self.load(t, y);
+        }
         if !self.projection {
             if !self.model.constraints().is_empty() {
-                let r = self
-                    .model
-                    .constraint_residual(&self.state, &mut self.scratch);
+                let r = residual(self);
                 self.drift.max_before_projection =
                     max_residual(self.drift.max_before_projection, r);
                 self.drift.max_after_projection = self.drift.max_before_projection;
@@ -288,9 +305,7 @@ impl OdeSystem for MultibodySystem<'_> {
             return false;
         }
         if self.projection_trigger.position_m > 0.0 || self.projection_trigger.velocity_mps > 0.0 {
-            let r = self
-                .model
-                .constraint_residual(&self.state, &mut self.scratch);
+            let r = residual(self);
             if r.position_m <= self.projection_trigger.position_m
                 && r.velocity_mps <= self.projection_trigger.velocity_mps
             {
@@ -300,6 +315,8 @@ impl OdeSystem for MultibodySystem<'_> {
                 return false;
             }
         }
+        // The projection changes the state and the scratch.
+        self.rhs_fresh = false;
         match self.model.project(&mut self.state, &mut self.scratch) {
             Ok(report) => {
                 self.drift.max_before_projection =
