@@ -51,9 +51,10 @@ pub struct DriveParams {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_shaft_deflection_fraction: Option<f64>,
     /// Candidate strike instants sampled uniformly over each feasible interval before the
-    /// refinement. Default 4: on 90 swings around the stored optimum (spreads 0.02-0.1 of the
-    /// unit box) 3, 4, 5 and 6 samples all found the best carry of a 24-sample, 2e-6 s
-    /// reference to 0.001 yd, none missed a second maximum; 4 keeps a sample of margin
+    /// refinement. Default 3: on 390 swings around the stored optimum (two runs of the study,
+    /// 90 and 300 swings; spreads 0.02-0.1 of the unit box) 3, 4, 5 and 6 samples all found
+    /// the best carry of a 24-sample, 2e-6 s reference to 0.001 yd, and none missed a second
+    /// maximum; 3 needs 11-13 % fewer strikes than 4
     /// (`examples/candidate_sampling_study.rs`, docs/drive.md).
     pub candidate_samples: usize,
     /// The refinement (Brent's search on the best bracket) stops when the bracket is
@@ -103,7 +104,7 @@ impl Default for DriveParams {
             min_ball_distance_m: 0.45,
             max_face_angle_deg: 10.0,
             max_shaft_deflection_fraction: None,
-            candidate_samples: 4,
+            candidate_samples: 3,
             candidate_time_tolerance_s: 2e-5,
             strike: StrikeModel::Attached,
             shaft: FullClubShaft::Rigid,
