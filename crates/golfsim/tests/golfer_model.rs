@@ -325,3 +325,64 @@ fn each_downswing_generator_alone_drives_its_joint_positive_against_a_passive_ba
         );
     }
 }
+
+#[test]
+fn the_joint_torque_element_with_shared_activations_equals_the_per_joint_law_to_the_bit() {
+    // GolferJointTorques computes each distinct activation once (the torso and the shoulders
+    // share theirs); it must give the same accelerations as applying
+    // GolferTorques::joint_torque_nm joint by joint, bit for bit, through the switching
+    // times, saturated onsets (> 40 tau) and both signs of the joint rates.
+    use golfsim::multibody::{ForceElement, Inputs};
+    let m = default_model();
+    let a = m.solve_address().unwrap();
+    let torques = GolferTorques::new(&m.params, &SwingTimings::default()).unwrap();
+    let element: Vec<Box<dyn ForceElement>> = vec![Box::new(GolferJointTorques::new(&m, torques))];
+    let mb = &m.multibody;
+    let mut sc = mb.scratch();
+    let mut compared = 0;
+    for k in 0..=120 {
+        let t = 0.01 * k as f64;
+        let mut s = state(&m, a.q.clone());
+        s.t = t;
+        for (i, v) in s.v.iter_mut().enumerate() {
+            *v = 3.0 * ((i as f64 + 1.0) * (t + 0.3)).sin();
+        }
+        let mut tau = vec![0.0; mb.nv()];
+        for d in Dof::ALL {
+            let c = m.dofs[d.index()];
+            tau[c.v] = torques.joint_torque_nm(d, t, s.q[c.q], s.v[c.v]);
+        }
+        let law = mb
+            .forward_dynamics(
+                &s,
+                &Inputs {
+                    joint_forces: Some(&tau),
+                    elements: &[],
+                },
+                &mut sc,
+            )
+            .unwrap()
+            .clone();
+        let shared = mb
+            .forward_dynamics(
+                &s,
+                &Inputs {
+                    joint_forces: None,
+                    elements: &element,
+                },
+                &mut sc,
+            )
+            .unwrap();
+        for i in 0..mb.nv() {
+            assert_eq!(
+                law[i].to_bits(),
+                shared[i].to_bits(),
+                "t = {t}: coordinate {i}: {} against {}",
+                law[i],
+                shared[i]
+            );
+        }
+        compared += 1;
+    }
+    assert_eq!(compared, 121);
+}

@@ -139,6 +139,24 @@ pub enum Form {
     },
 }
 
+impl Form {
+    /// The search's name in the checkpoint and the results.
+    fn label(self) -> &'static str {
+        match self {
+            Form::Joint => "joint",
+            Form::Nested { .. } => "nested",
+        }
+    }
+
+    /// The inner search's budget (0 for the joint form).
+    fn inner_budget(self) -> u64 {
+        match self {
+            Form::Joint => 0,
+            Form::Nested { inner_budget } => inner_budget,
+        }
+    }
+}
+
 /// The nested form's outer objective: a swing's carry with its best profile.
 struct NestedObjective<'s> {
     base: &'s Scenario,
@@ -220,13 +238,7 @@ pub fn run_form(runner: &Runner, form: Form) -> Result<(Status, Value), Experime
     };
     let nested = NestedObjective {
         base,
-        inner: inner_params(
-            runner.optimize_params().seed,
-            match form {
-                Form::Nested { inner_budget } => inner_budget,
-                Form::Joint => 0,
-            },
-        ),
+        inner: inner_params(runner.optimize_params().seed, form.inner_budget()),
         drives: Default::default(),
     };
     let objective: &dyn Objective = match form {
@@ -262,10 +274,7 @@ pub fn run_form(runner: &Runner, form: Form) -> Result<(Status, Value), Experime
         Some(c) => c,
         None => runner.new_checkpoint(plan),
     };
-    let label = match form {
-        Form::Joint => "joint",
-        Form::Nested { .. } => "nested",
-    };
+    let label = form.label();
     let resume_it = ck.current.as_deref() == Some(label);
     ck.current = Some(label.into());
     runner.save_checkpoint(&ck)?;

@@ -712,6 +712,8 @@ struct WSolver {
     g: Vec<f64>,
     /// `U = M^-1 G^T`, column-major (nv x 3).
     u: Vec<f64>,
+    /// `D G`, row-major (3 x nv), for the dense path's `G^T D G`.
+    dg: Vec<f64>,
     d: Matrix3<f64>,
     da: Matrix3<f64>,
     jac_a: DMatrix<f64>,
@@ -727,6 +729,7 @@ impl WSolver {
             dense: dense.then(|| DenseW::new(nv)),
             g: vec![0.0; 3 * nv],
             u: vec![0.0; 3 * nv],
+            dg: vec![0.0; 3 * nv],
             d: Matrix3::zeros(),
             da: Matrix3::zeros(),
             jac_a: DMatrix::zeros(6, nv),
@@ -896,14 +899,19 @@ impl OdeSystem for ImpactSystem<'_> {
             dw.mass.copy_from(scratch.mass_matrix());
             dw.stiff.copy_from(c);
             if w.contact {
+                // D G once (3 x nv), then G^T (D G).
+                for r in 0..3 {
+                    for j in 0..nv {
+                        w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
+                    }
+                }
                 for i in 0..nv {
                     for j in 0..nv {
-                        let mut dg = 0.0;
+                        let mut gdg = 0.0;
                         for r in 0..3 {
-                            let dgr: f64 = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
-                            dg += w.g[r * nv + i] * dgr;
+                            gdg += w.g[r * nv + i] * w.dg[r * nv + j];
                         }
-                        dw.stiff[(i, j)] -= dg;
+                        dw.stiff[(i, j)] -= gdg;
                     }
                 }
             }

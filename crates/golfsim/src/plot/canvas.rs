@@ -492,7 +492,6 @@ impl<'a, DB: DrawingBackend> Canvas<'a, DB> {
     }
 }
 
-/// Clip the segment `a`-`b` to `r` (Liang-Barsky); `None` when it lies outside.
 /// Splits a pixel polyline at the vertices where a wide stroke's miter join would be longer
 /// than four line widths (SVG's default `stroke-miterlimit`: the segments meet at less than
 /// 29 deg). plotters' bitmap backend joins wide strokes by unlimited miters, so a reversal
@@ -529,6 +528,7 @@ fn split_at_sharp_turns(p: &[(i32, i32)]) -> Vec<Vec<(i32, i32)>> {
     runs
 }
 
+/// Clip the segment `a`-`b` to `r` (Liang-Barsky); `None` when it lies outside.
 fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<((f64, f64), (f64, f64))> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let mut t0: f64 = 0.0;
