@@ -61,11 +61,12 @@ pub struct GripArgs {
     /// Segments of the chain.
     #[arg(long, default_value_t = 20)]
     segments: usize,
-    /// Relative tolerance of the integration.
-    #[arg(long, default_value_t = 1e-6)]
+    /// Relative tolerance of the integration (converged at the default, docs/shaft.md).
+    #[arg(long, default_value_t = golfsim::shaft::grip_driven::GripDrivenOptions::default().rtol)]
     rtol: f64,
-    /// Spacing of the recorded history (s).
-    #[arg(long, default_value_t = 1e-3)]
+    /// Spacing of the recorded history (s); the extremes and peak loads are located on the
+    /// continuous solution whatever it is.
+    #[arg(long, default_value_t = golfsim::shaft::grip_driven::GripDrivenOptions::default().sample_dt_s)]
     sample_dt: f64,
     /// Write history.csv, deflections.svg/.png, grip_loads.svg/.png and run.json here.
     #[arg(long, value_name = "DIR")]

@@ -58,7 +58,9 @@ fn example_file_runs_with_json_and_writes_history_figures_and_run_json() {
     }
     let history = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     assert!(history.starts_with("t_s,lead_m,droop_m,twist_deg,"));
-    assert!(history.lines().count() > 900);
+    // The default 2 ms history of the 1.008 s motion: a header and 505 rows.
+    let rows = history.lines().count() - 1;
+    assert!((500..=510).contains(&rows), "{rows} history rows");
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! Grip-driven swing benchmarks (docs/shaft.md): the shipped one-second grip motion
-//! (`models/grip_swing_example.csv`, the simulated reference swing, 0.96 s) driving the
-//! default club, settle + integrate + 1 ms history + delivery, with `u0111` (target at most
-//! 5 ms median) and the default count `u0333`, at the default tolerance (rtol 1e-6), and
+//! (`models/grip_swing_example.csv`, the stored optimised swing's grip, 1.008 s) driving the
+//! default club, settle + integrate + 2 ms history + extremes + delivery, with `u0111`
+//! (target at most 5 ms median) and the default count `u0333`, at the default options
+//! (rtol 1e-4, converged: docs/shaft.md, "Tolerance"), and
 //! `u0111` on the analytic half-speed swing (0.42 s).
 
 use std::sync::Arc;

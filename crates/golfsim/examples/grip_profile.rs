@@ -2,7 +2,7 @@
 //! chosen Ritz count, repeated: solver statistics and wall time per swing (for callgrind and
 //! quick comparisons; the criterion numbers are in `benches/grip_driven.rs`).
 //!
-//! `cargo run --release --example grip_profile -- [uABCD] [repeats]`
+//! `RTOL=1e-6 SAMPLE_DT=1e-3 cargo run --release --example grip_profile -- [uABCD] [repeats]`
 use std::time::Instant;
 
 use golfsim::club::assembly::{ClubAssembly, ShaftModel};
@@ -27,7 +27,13 @@ fn main() {
     let shaft = ShaftParams::default().compile().expect("shaft");
     let assembly =
         ClubAssembly::new(&head, &shaft, 0.050, ShaftModel::ritz(counts)).expect("assembly");
-    let opts = GripDrivenOptions::default();
+    let mut opts = GripDrivenOptions::default();
+    if let Ok(r) = std::env::var("RTOL") {
+        opts.rtol = r.parse().expect("RTOL");
+    }
+    if let Ok(r) = std::env::var("SAMPLE_DT") {
+        opts.sample_dt_s = r.parse().expect("SAMPLE_DT");
+    }
     let club = GripDrivenClub::new(&assembly, &k, opts.gravity_mps2).expect("club");
     for _ in 0..repeats {
         let start = Instant::now();

@@ -440,3 +440,143 @@ fn ritz_with_bend_twist_term_and_chain_agree_on_head_and_elastic_twist_of_the_ha
         "head twist: max difference {head:e} rad must be within 5 % of the chain's peak {p_head:e}"
     );
 }
+
+/// The default tolerance of a grip-driven run is converged on the shipped example swing
+/// (its one-second grip motion, the clubhead at about 51 m/s) for the benchmark's count
+/// `u0111` and the default `u0333`: halving `rtol` and `atol` moves the delivery's club
+/// speed by under 0.01 km/h (the launch criterion of 04-impact.md), its face angle, loft and
+/// lie by under 0.01 deg, the lead and droop at the delivery and the peak lead, droop and
+/// twist of the history by under 0.1 mm and 0.01 deg.
+#[test]
+fn default_tolerance_is_converged_on_the_example_swing_halving_moves_speed_under_0_01_kmh() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/grip_swing_example.csv"
+    );
+    let (k, _) = GripKinematics::from_csv_path(path.as_ref(), &KinematicsRules::default()).unwrap();
+    let base = GripDrivenOptions::default();
+    let half = GripDrivenOptions {
+        rtol: base.rtol / 2.0,
+        atol: base.atol / 2.0,
+        ..base.clone()
+    };
+    for counts in [RitzCounts::REFERENCE_U0111, RitzCounts::DEFAULT] {
+        let a = assembly(&ShaftParams::default(), ShaftModel::ritz(counts));
+        let club = GripDrivenClub::new(&a, &k, G).unwrap();
+        let (r1, r2) = (club.simulate(&base).unwrap(), club.simulate(&half).unwrap());
+        let (d1, d2) = (&r1.delivery, &r2.delivery);
+        let speed_kmh = 3.6 * (d1.club_speed_mps - d2.club_speed_mps).abs();
+        let angles_deg = [
+            d1.face_angle_deg - d2.face_angle_deg,
+            d1.dynamic_loft_deg - d2.dynamic_loft_deg,
+            d1.dynamic_lie_deg - d2.dynamic_lie_deg,
+        ]
+        .map(f64::abs);
+        let (s1, s2) = (&r1.at_delivery, &r2.at_delivery);
+        let deflection_mm = [
+            s1.lead_m - s2.lead_m,
+            s1.droop_m - s2.droop_m,
+            r1.lead.max - r2.lead.max,
+            r1.lead.min - r2.lead.min,
+            r1.droop.max - r2.droop.max,
+            r1.droop.min - r2.droop.min,
+        ]
+        .map(|x| 1e3 * x.abs());
+        let twist_deg = [
+            s1.twist_rad - s2.twist_rad,
+            r1.twist.max - r2.twist.max,
+            r1.twist.min - r2.twist.min,
+        ]
+        .map(|x| x.abs().to_degrees());
+        eprintln!(
+            "{counts:?} rtol {} vs {}: speed {speed_kmh:.2e} km/h, face/loft/lie {angles_deg:?} \
+             deg, deflections {deflection_mm:?} mm, twist {twist_deg:?} deg; steps {} / {}",
+            base.rtol, half.rtol, r1.stats.accepted_steps, r2.stats.accepted_steps
+        );
+        assert!(
+            speed_kmh < 0.01,
+            "{counts:?}: club speed moves {speed_kmh} km/h (limit 0.01)"
+        );
+        for (x, name) in angles_deg.iter().zip(["face", "loft", "lie"]) {
+            assert!(*x < 0.01, "{counts:?}: {name} moves {x} deg (limit 0.01)");
+        }
+        for x in deflection_mm {
+            assert!(x < 0.1, "{counts:?}: a deflection moves {x} mm (limit 0.1)");
+        }
+        for x in twist_deg {
+            assert!(x < 0.01, "{counts:?}: a twist moves {x} deg (limit 0.01)");
+        }
+    }
+}
+
+/// The extremes of lead, droop and twist and the peak grip force and torque are located on
+/// the continuous solution: a 5 ms and a 0.5 ms history give the same values (to 1e-9 of
+/// each, and the times to 1e-6 s), never below the largest sample.
+#[test]
+fn extremes_and_peak_loads_do_not_depend_on_the_history_spacing_1e_9() {
+    let a = assembly(
+        &ShaftParams::default(),
+        ShaftModel::ritz(RitzCounts::REFERENCE_U0111),
+    );
+    let (m, span) = swing();
+    let club = GripDrivenClub::with_trajectory(&a, Arc::new(m), span, G).unwrap();
+    let run = |dt: f64| {
+        club.simulate(&GripDrivenOptions {
+            sample_dt_s: dt,
+            ..Default::default()
+        })
+        .unwrap()
+    };
+    let (coarse, fine) = (run(5e-3), run(5e-4));
+    let pairs = [
+        (coarse.lead, fine.lead),
+        (coarse.droop, fine.droop),
+        (coarse.twist, fine.twist),
+    ];
+    for (k, (c, f)) in pairs.iter().enumerate() {
+        for (x, y, tx, ty) in [
+            (c.max, f.max, c.max_t_s, f.max_t_s),
+            (c.min, f.min, c.min_t_s, f.min_t_s),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-9 * y.abs().max(1e-6) && (tx - ty).abs() < 1e-6,
+                "quantity {k}: {x} at {tx} s (5 ms history) vs {y} at {ty} s (0.5 ms)"
+            );
+        }
+    }
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    for (c, f, largest_sample) in [
+        (
+            coarse.peak_grip_force_n,
+            fine.peak_grip_force_n,
+            fine.samples
+                .iter()
+                .map(|s| norm(s.grip_force_world_n))
+                .fold(0.0, f64::max),
+        ),
+        (
+            coarse.peak_grip_torque_nm,
+            fine.peak_grip_torque_nm,
+            fine.samples
+                .iter()
+                .map(|s| norm(s.grip_torque_world_nm))
+                .fold(0.0, f64::max),
+        ),
+    ] {
+        assert!(
+            (c.0 - f.0).abs() <= 1e-9 * f.0 && (c.1 - f.1).abs() < 1e-6,
+            "peak load {c:?} (5 ms history) vs {f:?} (0.5 ms)"
+        );
+        assert!(
+            f.0 >= largest_sample,
+            "peak {} below a sample {largest_sample}",
+            f.0
+        );
+    }
+    let largest_lead = fine
+        .samples
+        .iter()
+        .map(|s| s.lead_m)
+        .fold(f64::MIN, f64::max);
+    assert!(fine.lead.max >= largest_lead);
+}

@@ -695,3 +695,96 @@ fn ritz_closed_form_kinematics_equal_dual_number_path_1e_12() {
         }
     }
 }
+
+/// The mass-element sums of the Ritz body (rigid-body mass properties about the clamp, the
+/// translational elastic mass matrix `sum m l_l . l_j`, the coupling `sum m l_j` and the
+/// velocity-product work `sum m l_j . l''`) on the mass quadrature
+/// ([`RitzBeam::mass_gauss_points`]) against the finer stiffness quadrature, at large random
+/// deflections and rates: exact where the terms are polynomials (agree to 1e-12 of their
+/// size); the rotary terms (`sum w_l . J w_j`, trigonometric in the slopes) to 1e-9 of the
+/// translational `M_ee` (measured 1e-12 and below).
+#[test]
+fn ritz_mass_quadrature_is_exact_for_the_polynomial_inertia_terms_1e_12() {
+    use golfsim::multibody::{FlexibleBody, PoseKinematics};
+    use rand::{Rng, SeedableRng};
+    let shaft = ShaftParams::default().compile().unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    // (counts, mass points per piece expected from the rule on the default shaft:
+    // area linear, area moment cubic).
+    for (counts, expected) in [("u0111", 4), ("u1221", 6), ("u0222", 6), ("u0333", 8)] {
+        let counts = RitzCounts::parse(counts).unwrap();
+        assert_eq!(
+            RitzBeam::mass_gauss_points(shaft.mass_piece_degrees(), counts),
+            expected,
+            "{counts:?}"
+        );
+        let beam = RitzBeam::from_shaft(&shaft, BeamMount::default(), counts).unwrap();
+        let coarse = RitzFlexibleBody::new(&beam);
+        let fine = RitzFlexibleBody::with_stiffness_quadrature(&beam);
+        let n = coarse.coordinate_count();
+        let (mut kc, mut kf) = (PoseKinematics::new(&coarse), PoseKinematics::new(&fine));
+        for _ in 0..5 {
+            let eta: Vec<f64> = (0..n).map(|_| rng.gen_range(-0.2..0.2)).collect();
+            let eta_dot: Vec<f64> = (0..n).map(|_| rng.gen_range(-20.0..20.0)).collect();
+            assert!(coarse.kinematics(&eta, &eta_dot, &mut kc));
+            assert!(fine.kinematics(&eta, &eta_dot, &mut kf));
+            // Translational sums, then rotary, each flattened into one vector.
+            let sums = |body: &RitzFlexibleBody, k: &PoseKinematics| -> (Vec<f64>, Vec<f64>) {
+                let mut tr = vec![0.0; 1 + 3 + 9 + n * n + 3 * n + n];
+                let mut rot = vec![0.0; n * n];
+                for (i, e) in body.mass_elements().iter().enumerate() {
+                    let (m, p) = (e.mass_kg, k.position[i]);
+                    tr[0] += m;
+                    for a in 0..3 {
+                        tr[1 + a] += m * p[a];
+                        for b in 0..3 {
+                            tr[4 + 3 * a + b] += m * p[a] * p[b];
+                        }
+                    }
+                    let r = k.rotation[i];
+                    let jw = r * e.inertia_kgm2 * r.transpose();
+                    for l in 0..n {
+                        let (wl, ll) = (k.partial_angular[i * n + l], k.partial_linear[i * n + l]);
+                        for j in 0..n {
+                            let (wj, lj) =
+                                (k.partial_angular[i * n + j], k.partial_linear[i * n + j]);
+                            tr[13 + l * n + j] += m * ll.dot(&lj);
+                            rot[l * n + j] += wl.dot(&(jw * wj));
+                        }
+                        for a in 0..3 {
+                            tr[13 + n * n + 3 * l + a] += m * ll[a];
+                        }
+                        tr[13 + n * n + 3 * n + l] += m * ll.dot(&k.linear_bias[i]);
+                    }
+                }
+                (tr, rot)
+            };
+            let ((tc, rc), (tf, rf)) = (sums(&coarse, &kc), sums(&fine, &kf));
+            let scale = tf.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+            let worst = tc
+                .iter()
+                .zip(&tf)
+                .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()));
+            assert!(
+                worst < 1e-12 * scale,
+                "{counts:?}: translational sums differ by {worst:e} of {scale:e} (limit 1e-12)"
+            );
+            let worst_rot = rc
+                .iter()
+                .zip(&rf)
+                .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()));
+            let m_scale = tf[13..13 + n * n]
+                .iter()
+                .fold(0.0_f64, |a, x| a.max(x.abs()));
+            eprintln!(
+                "{counts:?}: translational {:.1e} of the largest, rotary {:.1e} of M_ee",
+                worst / scale,
+                worst_rot / m_scale
+            );
+            assert!(
+                worst_rot < 1e-9 * m_scale,
+                "{counts:?}: rotary M_ee differs by {worst_rot:e} of {m_scale:e} (limit 1e-9)"
+            );
+        }
+    }
+}

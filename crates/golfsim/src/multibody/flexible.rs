@@ -220,6 +220,10 @@ pub struct FlexibleTerms {
     phidot: Vec<Motion>,
     /// Spatial inertia of each element about `F`.
     pub(crate) element_inertia: Vec<Inertia>,
+    /// `(j_r, j_a - j_r)` of each element whose inertia is `diag(j_a, j_r, j_r)` in its
+    /// axes (a beam section: symmetric about its `e1`), so that in `F` it is
+    /// `j_r 1 + (j_a - j_r) e e^T` with `e` the rotated `e1`; `None` for any other.
+    axisymmetric: Vec<Option<(f64, f64)>>,
     work_force: Vec<Force>,
     /// `I_F(eta)`: the elements' inertia about `F` (the body's rigid part excluded).
     pub inertia: Inertia,
@@ -286,6 +290,15 @@ impl FlexibleTerms {
             vel_rel: vec![Motion::zero(); np],
             phidot: vec![Motion::zero(); np],
             element_inertia: vec![Inertia::zero(); n_el],
+            axisymmetric: body
+                .mass_elements()
+                .iter()
+                .map(|e| {
+                    let j = &e.inertia_kgm2;
+                    let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || j[(r, c)] == 0.0));
+                    (diagonal && j[(1, 1)] == j[(2, 2)]).then(|| (j[(1, 1)], j[(0, 0)] - j[(1, 1)]))
+                })
+                .collect(),
             work_force: vec![Force::zero(); n_e],
             inertia: Inertia::zero(),
             coupling: vec![Force::zero(); n_e],
@@ -338,8 +351,10 @@ impl FlexibleTerms {
         if !body.kinematics(eta, eta_dot, &mut self.kin) {
             self.kin.differentiate(body, eta, eta_dot);
         }
+        // Attachments: partial velocities, relative velocity and velocity-product acceleration
+        // as spatial motions at F's origin (the tree's child bodies use them).
         let kin = &self.kin;
-        for k in 0..np {
+        for k in n_el..np {
             let p = kin.position[k];
             for j in 0..n_e {
                 let w = kin.partial_angular[k * n_e + j];
@@ -351,7 +366,16 @@ impl FlexibleTerms {
             self.vel_rel[k] = Motion::new(w, dp - w.cross(&p));
             self.phidot[k] = Motion::new(wd, kin.linear_bias[k] - wd.cross(&p) - w.cross(&dp));
         }
-        // Element sums.
+        // Element sums, each element a rigid body at its centre of mass `p` (its pose origin)
+        // with rotational inertia `J = R J_e R^T` about it. In these terms (docs/multibody.md,
+        // "Flexible bodies"): the element's momentum per unit `eta'_j` is
+        // `(J w_j + p x m l_j, m l_j)` with `w_j`, `l_j` its partial angular and centre
+        // velocities; `M_ee[l][j] = sum m l_l . l_j + w_l . J w_j`; the velocity-product force
+        // is `F = m a`, `N = J alpha + omega x J omega + p x F` with the centre's acceleration
+        // `a = l'' + 2 W x p' + W x (W x p) + W x V_0` and `alpha = w' + W x w` at zero frame
+        // acceleration (`(W, V_0)` the frame's velocity, `omega = W + w`), and
+        // `b_e[j] = w_j . (J alpha + omega x J omega) + l_j . F`. The same as the spatial
+        // `I c + v x* (I v)` and `phi_j . f` (the cross terms cancel), with fewer operations.
         self.inertia = Inertia::zero();
         self.bias_force = Force::zero();
         self.mass_ee.fill(0.0);
@@ -359,32 +383,51 @@ impl FlexibleTerms {
             self.coupling[j] = Force::zero();
             self.bias_e[j] = 0.0;
         }
+        let (big_w, v0) = (v_frame.angular, v_frame.linear);
+        let frame_accel = big_w.cross(&v0);
         let elements = body.mass_elements();
+        let mass_ee = self.mass_ee.as_mut_slice();
         for (k, e) in elements.iter().enumerate() {
-            let r = &self.kin.rotation[k];
-            let ik = Inertia::from_com(
-                e.mass_kg,
-                &self.kin.position[k],
-                &(r * e.inertia_kgm2 * r.transpose()),
-            );
+            let r = &kin.rotation[k];
+            let p = kin.position[k];
+            let m = e.mass_kg;
+            let jw = match self.axisymmetric[k] {
+                Some((j_r, j_d)) => {
+                    let axis = r.column(0);
+                    Matrix3::from_diagonal_element(j_r) + axis * axis.transpose() * j_d
+                }
+                None => r * e.inertia_kgm2 * r.transpose(),
+            };
+            let ik = Inertia::from_com(m, &p, &jw);
             self.element_inertia[k] = ik;
-            let vr = self.vel_rel[k];
-            let vk = *v_frame + vr;
-            let ck = self.phidot[k] + v_frame.cross_motion(&vr);
-            let fb = ik.mul_motion(&ck) + vk.cross_force(&ik.mul_motion(&vk));
             self.inertia += ik;
-            self.bias_force += fb;
-            for j in 0..n_e {
-                let phi_j = self.phi[k * n_e + j];
-                let f = ik.mul_motion(&phi_j);
-                self.work_force[j] = f;
-                self.coupling[j] += f;
-                self.bias_e[j] += phi_j.dot(&fb);
+            let (w, dp) = (kin.angular_velocity[k], kin.linear_velocity[k]);
+            self.vel_rel[k] = Motion::new(w, dp - w.cross(&p));
+            let omega = big_w + w;
+            let alpha = kin.angular_bias[k] + big_w.cross(&w);
+            let accel =
+                kin.linear_bias[k] + big_w.cross(&(dp * 2.0 + big_w.cross(&p))) + frame_accel;
+            let force = accel * m;
+            let spin = jw * alpha + omega.cross(&(jw * omega));
+            self.bias_force += Force::new(spin + p.cross(&force), force);
+            let wk = &kin.partial_angular[k * n_e..(k + 1) * n_e];
+            let lk = &kin.partial_linear[k * n_e..(k + 1) * n_e];
+            for (j, ((wj, lj), wf)) in wk
+                .iter()
+                .zip(lk)
+                .zip(self.work_force.iter_mut())
+                .enumerate()
+            {
+                let jwj = jw * wj;
+                let mlj = lj * m;
+                *wf = Force::new(jwj, mlj);
+                self.coupling[j] += Force::new(jwj + p.cross(&mlj), mlj);
+                self.bias_e[j] += wj.dot(&spin) + lj.dot(&force);
             }
-            for j in 0..n_e {
-                for l in 0..=j {
-                    let m = self.phi[k * n_e + l].dot(&self.work_force[j]);
-                    self.mass_ee[(l, j)] += m;
+            for (j, wf) in self.work_force[..n_e].iter().enumerate() {
+                let col = &mut mass_ee[j * n_e..j * n_e + j + 1];
+                for ((mlj, wl), ll) in col.iter_mut().zip(wk).zip(lk) {
+                    *mlj += wl.dot(&wf.moment) + ll.dot(&wf.force);
                 }
             }
         }

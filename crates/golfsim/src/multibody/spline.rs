@@ -79,29 +79,39 @@ impl CubicSpline {
 
     /// Value, first and second derivative at `t`.
     pub fn evaluate(&self, t: f64) -> (f64, f64, f64) {
+        self.evaluate_at(self.locate(t), t)
+    }
+
+    /// Where `t` falls: before the first knot, after the last, or in segment `k`
+    /// (`t_k <= t < t_{k+1}`, by bisection). Splines on the same knots share it.
+    fn locate(&self, t: f64) -> Place {
         let n = self.times.len();
-        if t <= self.times[0] || t >= self.times[n - 1] {
-            let (k, tk) = if t <= self.times[0] {
-                (0, self.times[0])
-            } else {
-                (n - 2, self.times[n - 1])
-            };
-            let (_, slope, _) = self.segment(k, tk);
-            let yk = if k == 0 {
-                self.values[0]
-            } else {
-                self.values[n - 1]
-            };
-            return (yk + slope * (t - tk), slope, 0.0);
+        if t <= self.times[0] {
+            return Place::Before;
         }
-        let k = match self
+        if t >= self.times[n - 1] {
+            return Place::After;
+        }
+        match self
             .times
             .binary_search_by(|probe| probe.partial_cmp(&t).expect("finite"))
         {
-            Ok(i) => i.min(n - 2),
-            Err(i) => i - 1,
+            Ok(i) => Place::Segment(i.min(n - 2)),
+            Err(i) => Place::Segment(i - 1),
+        }
+    }
+
+    /// [`evaluate`](Self::evaluate) at a place found by [`locate`](Self::locate) on these
+    /// knots.
+    fn evaluate_at(&self, place: Place, t: f64) -> (f64, f64, f64) {
+        let n = self.times.len();
+        let (k, tk, yk) = match place {
+            Place::Segment(k) => return self.segment(k, t),
+            Place::Before => (0, self.times[0], self.values[0]),
+            Place::After => (n - 2, self.times[n - 1], self.values[n - 1]),
         };
-        self.segment(k, t)
+        let (_, slope, _) = self.segment(k, tk);
+        (yk + slope * (t - tk), slope, 0.0)
     }
 
     fn segment(&self, k: usize, t: f64) -> (f64, f64, f64) {
@@ -116,6 +126,14 @@ impl CubicSpline {
         let ddy = a * m0 + b * m1;
         (y, dy, ddy)
     }
+}
+
+/// Where a time falls on a spline's knots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Place {
+    Before,
+    After,
+    Segment(usize),
 }
 
 /// A pose as a smooth function of time: position, orientation and their first two derivatives,
@@ -194,10 +212,12 @@ impl PoseSpline {
 
 impl PoseTrajectory for PoseSpline {
     fn sample(&self, t_s: f64) -> PoseSample {
-        let p: Vec<(f64, f64, f64)> = self.position.iter().map(|s| s.evaluate(t_s)).collect();
-        let (a, da, dda) = self.euler[0].evaluate(t_s);
-        let (b, db, ddb) = self.euler[1].evaluate(t_s);
-        let (c, dc, ddc) = self.euler[2].evaluate(t_s);
+        // All six splines are on the same knots (`new`): locate once.
+        let place = self.position[0].locate(t_s);
+        let p = self.position.each_ref().map(|s| s.evaluate_at(place, t_s));
+        let (a, da, dda) = self.euler[0].evaluate_at(place, t_s);
+        let (b, db, ddb) = self.euler[1].evaluate_at(place, t_s);
+        let (c, dc, ddc) = self.euler[2].evaluate_at(place, t_s);
         let ex = Vector3::x();
         let ey = Vector3::y();
         let ez = Vector3::z();

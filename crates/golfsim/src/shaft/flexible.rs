@@ -25,6 +25,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::ritz::{Direction, RitzBeam, SectionDeflection};
 use super::{quadrature, MAX_COORDINATES_PER_DIRECTION as MAXN};
+use crate::multibody::spatial::sin_cos_small;
 use crate::multibody::{Dual2, DualPose, FlexibleBody, MassElement, PoseKinematics};
 
 /// Index of the hosel-entry attachment frame.
@@ -43,6 +44,10 @@ struct PointShapes {
     /// `C_kl(s) = int_0^s psi_k' psi_l'' ds` (`k` a `w` shape, `l` a `v` shape): the
     /// bend-twist term `int_0^s w' v'' ds = w^T C v`.
     twist: [[f64; MAXN]; MAXN],
+    /// Per elastic coordinate `j`, what a unit value of it adds here to
+    /// `(u, v, w, v', -w', phi)` (zero outside its direction): the linear part of the
+    /// section's pose as one dense pass over the coordinates.
+    per_coordinate: Vec<[f64; 6]>,
 }
 
 /// The Ritz beam as a flexible body. Immutable; share it between threads in an `Arc`.
@@ -63,8 +68,21 @@ pub struct RitzFlexibleBody {
 }
 
 impl RitzFlexibleBody {
-    /// The flexible body of a compiled beam (its counts, basis, mount, damping).
+    /// The flexible body of a compiled beam (its counts, basis, mount, damping), with one
+    /// mass element per point of the beam's mass quadrature
+    /// ([`RitzBeam::mass_quadrature_points`]).
     pub fn new(beam: &RitzBeam) -> Self {
+        Self::on_points(beam, beam.mass_quadrature_points())
+    }
+
+    /// The same body with its mass elements on the (finer or equal) points of the beam's
+    /// stiffness quadrature ([`RitzBeam::quadrature_points`]): the cross-check of the mass
+    /// quadrature.
+    pub fn with_stiffness_quadrature(beam: &RitzBeam) -> Self {
+        Self::on_points(beam, beam.quadrature_points())
+    }
+
+    fn on_points(beam: &RitzBeam, mass_points: &[super::ritz::QuadraturePoint]) -> Self {
         let c = beam.counts();
         let counts = [c.axial, c.bending_v, c.bending_w, c.torsion];
         let offsets = [
@@ -84,11 +102,26 @@ impl RitzFlexibleBody {
                 torsion: [0.0; MAXN],
                 fore: [[0.0; MAXN]; MAXN],
                 twist: [[0.0; MAXN]; MAXN],
+                per_coordinate: vec![[0.0; 6]; beam.n_coordinates()],
             };
             beam.shape(Direction::Axial, s, 0, &mut p.axial[..c.axial]);
             beam.shape(Direction::BendingV, s, 0, &mut p.bend[..nb]);
             beam.shape(Direction::BendingV, s, 1, &mut p.bend_slope[..nb]);
             beam.shape(Direction::Torsion, s, 0, &mut p.torsion[..c.torsion]);
+            for i in 0..c.axial {
+                p.per_coordinate[offsets[0] + i][0] = p.axial[i];
+            }
+            for i in 0..c.bending_v {
+                p.per_coordinate[offsets[1] + i][1] = p.bend[i];
+                p.per_coordinate[offsets[1] + i][3] = p.bend_slope[i];
+            }
+            for i in 0..c.bending_w {
+                p.per_coordinate[offsets[2] + i][2] = p.bend[i];
+                p.per_coordinate[offsets[2] + i][4] = -p.bend_slope[i];
+            }
+            for i in 0..c.torsion {
+                p.per_coordinate[offsets[3] + i][5] = p.torsion[i];
+            }
             // H_kl(s) by Gauss on [0, s], exact for the polynomial shapes (degree 2 nb).
             // C_kl(s) alike (degree 2 nb - 1).
             let (mut d1, mut d2) = ([0.0; MAXN], [0.0; MAXN]);
@@ -107,7 +140,7 @@ impl RitzFlexibleBody {
         };
         let mut elements = Vec::new();
         let mut points = Vec::new();
-        for qp in beam.quadrature_points() {
+        for qp in mass_points {
             let w = qp.weight_m;
             let sec = qp.section;
             elements.push(MassElement {
@@ -186,55 +219,61 @@ impl RitzFlexibleBody {
         k: usize,
         out: &mut PoseKinematics,
     ) {
-        let [oa, ov, ow, ot] = self.offsets;
-        let [na, nv, nw, nt] = self.counts;
+        let [_, ov, ow, _] = self.offsets;
+        let [_, nv, nw, _] = self.counts;
         let n = self.n;
-        let (mut u, mut v, mut w, mut a, mut b, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut ud, mut vd, mut wd, mut ad, mut bd, mut cd) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..na {
-            u += eta[oa + i] * p.axial[i];
-            ud += eta_dot[oa + i] * p.axial[i];
+        // The linear part, (u, v, w, v', -w', phi) and their rates, in one pass.
+        let (mut lin, mut rate) = ([0.0; 6], [0.0; 6]);
+        for ((pc, e), ed) in p.per_coordinate.iter().zip(eta).zip(eta_dot) {
+            for i in 0..6 {
+                lin[i] += pc[i] * e;
+                rate[i] += pc[i] * ed;
+            }
         }
-        for i in 0..nv {
-            v += eta[ov + i] * p.bend[i];
-            vd += eta_dot[ov + i] * p.bend[i];
-            a += eta[ov + i] * p.bend_slope[i];
-            ad += eta_dot[ov + i] * p.bend_slope[i];
-        }
-        for i in 0..nw {
-            w += eta[ow + i] * p.bend[i];
-            wd += eta_dot[ow + i] * p.bend[i];
-            b -= eta[ow + i] * p.bend_slope[i];
-            bd -= eta_dot[ow + i] * p.bend_slope[i];
-        }
-        for i in 0..nt {
-            c += eta[ot + i] * p.torsion[i];
-            cd += eta_dot[ot + i] * p.torsion[i];
-        }
+        let [u, v, w, a, b, mut c] = lin;
+        let [ud, vd, wd, ad, bd, mut cd] = rate;
         // The bend-twist term: the section turns by phi - w^T C v about its axis, so that
         // its torsion curvature (e1 of R^T R') is phi' and GJ phi'^2 / 2 its exact energy.
-        let (mut cw, mut cv) = ([0.0; MAXN], [0.0; MAXN]);
+        // `corr[j]`: its gradient (C v at the w coordinates, C^T w at the v coordinates).
+        let mut corr = [0.0; 4 * MAXN];
         let mut c_bias = 0.0;
+        // Foreshortening s_f, its gradient `grad[j]` (H v, H w at the bending coordinates),
+        // and eta'^T H eta'.
+        let mut grad = [0.0; 4 * MAXN];
+        let (mut fore, mut fore_dd) = (0.0, 0.0);
         if self.foreshortening {
             for kw in 0..nw {
                 for l in 0..nv {
                     let ckl = p.twist[kw][l];
-                    cw[kw] += ckl * eta[ov + l];
-                    cv[l] += ckl * eta[ow + kw];
+                    corr[ow + kw] += ckl * eta[ov + l];
+                    corr[ov + l] += ckl * eta[ow + kw];
                     c_bias -= 2.0 * ckl * eta_dot[ow + kw] * eta_dot[ov + l];
                 }
             }
             for kw in 0..nw {
-                c -= eta[ow + kw] * cw[kw];
-                cd -= eta_dot[ow + kw] * cw[kw];
+                c -= eta[ow + kw] * corr[ow + kw];
+                cd -= eta_dot[ow + kw] * corr[ow + kw];
             }
             for l in 0..nv {
-                cd -= eta_dot[ov + l] * cv[l];
+                cd -= eta_dot[ov + l] * corr[ov + l];
+            }
+            for (o, nd) in [(ov, nv), (ow, nw)] {
+                for i in 0..nd {
+                    let (mut row, mut row_d) = (0.0, 0.0);
+                    for l in 0..nd {
+                        row += p.fore[i][l] * eta[o + l];
+                        row_d += p.fore[i][l] * eta_dot[o + l];
+                    }
+                    grad[o + i] = row;
+                    fore += 0.5 * eta[o + i] * row;
+                    fore_dd += eta_dot[o + i] * row_d;
+                }
             }
         }
-        let (sa, ca) = a.sin_cos();
-        let (sb, cb) = b.sin_cos();
-        let (sc, cc) = c.sin_cos();
+        // Section angles are small (slopes and twists): the polynomial sine and cosine.
+        let (sa, ca) = sin_cos_small(a);
+        let (sb, cb) = sin_cos_small(b);
+        let (sc, cc) = sin_cos_small(c);
         let rz = Matrix3::new(ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0);
         let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
         let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cc, -sc, 0.0, sc, cc);
@@ -242,56 +281,14 @@ impl RitzFlexibleBody {
         let a1 = Vector3::new(0.0, 0.0, 1.0);
         let a2 = Vector3::new(-sa, ca, 0.0);
         let a3 = Vector3::new(ca * cb, sa * cb, -sb);
-        // Foreshortening s_f, its gradient per bending block, and eta'^T H eta'.
-        let (mut fore, mut fore_dd) = (0.0, 0.0);
-        let mut grad = [[0.0; MAXN]; 2];
-        if self.foreshortening {
-            for (blk, (o, nd)) in [(ov, nv), (ow, nw)].into_iter().enumerate() {
-                for i in 0..nd {
-                    let (mut row, mut row_d) = (0.0, 0.0);
-                    for l in 0..nd {
-                        row += p.fore[i][l] * eta[o + l];
-                        row_d += p.fore[i][l] * eta_dot[o + l];
-                    }
-                    grad[blk][i] = row;
-                    fore += 0.5 * eta[o + i] * row;
-                    fore_dd += eta_dot[o + i] * row_d;
-                }
-            }
-        }
         out.position[k] = Vector3::new(p.s_m + u - fore, v, w);
         let base = k * n;
-        for j in 0..n {
-            out.partial_angular[base + j] = Vector3::zeros();
-            out.partial_linear[base + j] = Vector3::zeros();
+        let mut fore_d = 0.0;
+        for (j, pc) in p.per_coordinate.iter().enumerate() {
+            out.partial_angular[base + j] = a1 * pc[3] + a2 * pc[4] + a3 * (pc[5] - corr[j]);
+            out.partial_linear[base + j] = Vector3::new(pc[0] - grad[j], pc[1], pc[2]);
+            fore_d += grad[j] * eta_dot[j];
         }
-        for i in 0..na {
-            out.partial_linear[base + oa + i] = Vector3::new(p.axial[i], 0.0, 0.0);
-        }
-        let [grad_v, grad_w] = &grad;
-        for (i, g) in grad_v[..nv].iter().enumerate() {
-            out.partial_angular[base + ov + i] = a1 * p.bend_slope[i];
-            out.partial_linear[base + ov + i] = Vector3::new(-g, p.bend[i], 0.0);
-        }
-        for (i, g) in grad_w[..nw].iter().enumerate() {
-            out.partial_angular[base + ow + i] = a2 * (-p.bend_slope[i]);
-            out.partial_linear[base + ow + i] = Vector3::new(-g, 0.0, p.bend[i]);
-        }
-        for i in 0..nt {
-            out.partial_angular[base + ot + i] = a3 * p.torsion[i];
-        }
-        for (l, g) in cv[..nv].iter().enumerate() {
-            out.partial_angular[base + ov + l] -= a3 * *g;
-        }
-        for (kw, g) in cw[..nw].iter().enumerate() {
-            out.partial_angular[base + ow + kw] -= a3 * *g;
-        }
-        let fore_d: f64 = grad[0][..nv]
-            .iter()
-            .zip(&eta_dot[ov..ov + nv])
-            .chain(grad[1][..nw].iter().zip(&eta_dot[ow..ow + nw]))
-            .map(|(g, e)| g * e)
-            .sum();
         out.angular_velocity[k] = a1 * ad + a2 * bd + a3 * cd;
         out.linear_velocity[k] = Vector3::new(ud - fore_d, vd, wd);
         let a2_dot = Vector3::new(-ca, -sa, 0.0) * ad;

@@ -44,7 +44,8 @@ use crate::ode::{
 /// Options of a grip-driven run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GripDrivenOptions {
-    /// Relative tolerance of the integration. Default 1e-6.
+    /// Relative tolerance of the integration. Default 1e-4 (converged: halving it and `atol`
+    /// moves the example swing's delivery by under 0.01 km/h and 0.01 deg, docs/shaft.md).
     pub rtol: f64,
     /// Absolute tolerance (elastic coordinates in m and rad, their rates). Default 1e-8.
     pub atol: f64,
@@ -53,7 +54,9 @@ pub struct GripDrivenOptions {
     /// `u0222` and up, the chain), else Dormand-Prince 5(4). The stiffness-proportional damping makes the
     /// higher shaft modes overdamped and stiff (docs/shaft.md).
     pub method: MethodChoice,
-    /// Spacing of the recorded history [s]. Default 1e-3.
+    /// Spacing of the recorded history [s]. Default 2e-3 (500 Hz, the rate of a motion
+    /// capture). The extremes and peak loads are located on the continuous solution and do
+    /// not depend on it; the delivery is bracketed on the history and then located on it.
     pub sample_dt_s: f64,
     /// When the delivery is taken.
     pub delivery_at: DeliveryAt,
@@ -64,10 +67,10 @@ pub struct GripDrivenOptions {
 impl Default for GripDrivenOptions {
     fn default() -> Self {
         Self {
-            rtol: 1e-6,
+            rtol: 1e-4,
             atol: 1e-8,
             method: MethodChoice::Auto,
-            sample_dt_s: 1e-3,
+            sample_dt_s: 2e-3,
             delivery_at: DeliveryAt::LowestPoint,
             gravity_mps2: [0.0, 0.0, -9.81],
         }
@@ -311,6 +314,11 @@ pub struct GripDrivenRun {
     pub droop: Extremes,
     /// Twist extremes.
     pub twist: Extremes,
+    /// Peak magnitude of the grip force [N] and its time [s] (world frame; the grip
+    /// frame's is the same magnitude).
+    pub peak_grip_force_n: (f64, f64),
+    /// Peak magnitude of the grip torque about the grip point [N m] and its time [s].
+    pub peak_grip_torque_nm: (f64, f64),
     /// Accepted, rejected steps and work of the integrator.
     pub stats: crate::ode::SolverStats,
     /// The shaft's flexible length (clamp to hosel entry) [m].
@@ -448,27 +456,15 @@ impl GripDrivenClub {
         let force = reaction.force;
         let torque = reaction.moment - (p_W_grip - origin).cross(&force);
         let hb = Some(h.head_body);
-        let p_W_hosel = kin.point_position(hb, &h.points.hosel);
-        let R_WH = kin.body_rotation(hb) * h.R_BH;
         let p_W_cg = kin.point_position(hb, &h.points.head_cg);
         let v_W_cg = kin.point_velocity(hb, &h.points.head_cg);
-        let d_G = R_WG.transpose() * (p_W_hosel - p_W_grip) - self.p_G_hosel0;
-        let R_rel = R_WG.transpose() * R_WH * self.R_GH0.transpose();
-        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(R_rel));
-        let twist = 2.0 * q.k.atan2(q.w);
-        let twist = if twist > std::f64::consts::PI {
-            twist - 2.0 * std::f64::consts::PI
-        } else if twist < -std::f64::consts::PI {
-            twist + 2.0 * std::f64::consts::PI
-        } else {
-            twist
-        };
+        let [lead, droop, twist] = self.deflections(scratch);
         let power = force.dot(&v_W_grip) + torque.dot(&w_W_G);
         let energy = self.model.energy_at_kinematics(state, scratch);
         Ok(GripDrivenSample {
             t_s: state.t,
-            lead_m: d_G.x,
-            droop_m: d_G.y,
+            lead_m: lead,
+            droop_m: droop,
             twist_rad: twist,
             grip_m: p_W_grip.into(),
             grip_force_world_n: force.into(),
@@ -482,6 +478,93 @@ impl GripDrivenClub {
             gravitational_j: energy.gravitational_j,
             strain_j: energy.elastic_j,
         })
+    }
+
+    /// Lead, droop [m] and twist [rad] of the hosel relative to the grip frame from the
+    /// kinematics in `scratch` (after [`Multibody::kinematics`] or the forward dynamics).
+    fn deflections(&self, scratch: &Scratch) -> [f64; 3] {
+        let h = &self.club.handle;
+        let kin = &scratch.kinematics;
+        let gb = Some(h.grip_body);
+        let R_WG = kin.body_rotation(gb) * h.R_BG;
+        let p_W_grip = kin.point_position(gb, &h.p_B_grip);
+        let hb = Some(h.head_body);
+        let p_W_hosel = kin.point_position(hb, &h.points.hosel);
+        let R_WH = kin.body_rotation(hb) * h.R_BH;
+        let d_G = R_WG.transpose() * (p_W_hosel - p_W_grip) - self.p_G_hosel0;
+        let R_rel = R_WG.transpose() * R_WH * self.R_GH0.transpose();
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(R_rel));
+        let twist = 2.0 * q.k.atan2(q.w);
+        let twist = if twist > std::f64::consts::PI {
+            twist - 2.0 * std::f64::consts::PI
+        } else if twist < -std::f64::consts::PI {
+            twist + 2.0 * std::f64::consts::PI
+        } else {
+            twist
+        };
+        [d_G.x, d_G.y, twist]
+    }
+
+    /// The extremes of lead, droop and twist on the continuous solution, and the peak
+    /// magnitudes of the grip force and torque: each sampled extreme refined by
+    /// [`golden_section_max`] between its neighbouring samples (kinematics only for the
+    /// deflections, the inverse dynamics for the loads), so they do not depend on the
+    /// history's spacing.
+    fn refined_extremes(
+        &self,
+        sol: &Solution,
+        samples: &[GripDrivenSample],
+        y: &mut [f64],
+        scratch: &mut Scratch,
+    ) -> Result<RefinedExtremes, GripDrivenError> {
+        let neighbours = |t: f64| {
+            let i = samples
+                .iter()
+                .position(|s| s.t_s == t)
+                .expect("an extreme is a sample");
+            (
+                samples[i.saturating_sub(1)].t_s,
+                samples[(i + 1).min(samples.len() - 1)].t_s,
+            )
+        };
+        let pick = |s: &GripDrivenSample, which: usize| [s.lead_m, s.droop_m, s.twist_rad][which];
+        let mut out = [0, 1, 2].map(|which| Extremes::of(samples, |s| pick(s, which)));
+        for (which, e) in out.iter_mut().enumerate() {
+            for sign in [1.0, -1.0] {
+                let (a, b) = neighbours(if sign > 0.0 { e.max_t_s } else { e.min_t_s });
+                let (t, f) = golden_section_max(a, b, |t| {
+                    let st = self.state_at(sol, t, y)?;
+                    self.model.kinematics(&st, scratch);
+                    Ok(sign * self.deflections(scratch)[which])
+                })?;
+                if sign > 0.0 && f > e.max {
+                    (e.max, e.max_t_s) = (f, t);
+                } else if sign < 0.0 && -f < e.min {
+                    (e.min, e.min_t_s) = (-f, t);
+                }
+            }
+        }
+        let mut loads = [(0.0, 0.0); 2];
+        for (which, peak) in loads.iter_mut().enumerate() {
+            let norm = |s: &GripDrivenSample| {
+                Vector3::from([s.grip_force_world_n, s.grip_torque_world_nm][which]).norm()
+            };
+            let best = samples
+                .iter()
+                .max_by(|a, b| norm(a).total_cmp(&norm(b)))
+                .expect("at least one sample");
+            let (a, b) = neighbours(best.t_s);
+            let (t, f) = golden_section_max(a, b, |t| {
+                let st = self.state_at(sol, t, y)?;
+                Ok(norm(&self.sample(&st, scratch)?))
+            })?;
+            *peak = if f > norm(best) {
+                (f, t)
+            } else {
+                (norm(best), best.t_s)
+            };
+        }
+        Ok((out, loads))
     }
 
     /// The shaft's elastic torsion at the hosel entry about `Z_G` [rad] (right-hand rule up
@@ -656,10 +739,14 @@ impl GripDrivenClub {
         let st = self.state_at(&sol, instant.time_s(), &mut y)?;
         let at_delivery = self.sample(&st, &mut scratch)?;
         let delivery = self.delivery(&st, &mut scratch);
+        let ([lead, droop, twist], [peak_force, peak_torque]) =
+            self.refined_extremes(&sol, &samples, &mut y, &mut scratch)?;
         Ok(GripDrivenRun {
-            lead: Extremes::of(&samples, |s| s.lead_m),
-            droop: Extremes::of(&samples, |s| s.droop_m),
-            twist: Extremes::of(&samples, |s| s.twist_rad),
+            lead,
+            droop,
+            twist,
+            peak_grip_force_n: peak_force,
+            peak_grip_torque_nm: peak_torque,
             samples,
             settled,
             settle_iterations,
@@ -718,6 +805,34 @@ impl GripDrivenClub {
         }
         Ok(DeliveryInstant::LowestPoint(0.5 * (a + b)))
     }
+}
+
+/// Extremes of lead, droop and twist; peak grip force and torque magnitudes with their
+/// times.
+type RefinedExtremes = ([Extremes; 3], [(f64, f64); 2]);
+
+/// The maximum of `f` on `[a, b]` by golden-section search down to a bracket of 1e-7 s
+/// (`f` unimodal there: between the samples either side of a sampled extreme), as `(t, f)`.
+fn golden_section_max(
+    mut a: f64,
+    mut b: f64,
+    mut f: impl FnMut(f64) -> Result<f64, GripDrivenError>,
+) -> Result<(f64, f64), GripDrivenError> {
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let (mut c, mut d) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    while b - a > 1e-7 {
+        if fc > fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - INV_PHI * (b - a);
+            fc = f(c)?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + INV_PHI * (b - a);
+            fd = f(d)?;
+        }
+    }
+    Ok(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
 /// The columns of the history CSV.
@@ -821,12 +936,6 @@ fn extremes_json(e: &Extremes) -> serde_json::Value {
 
 /// The run's summary as JSON (SI units, unit-suffixed keys).
 pub fn run_json(run: &GripDrivenRun) -> serde_json::Value {
-    let peak = |f: &dyn Fn(&GripDrivenSample) -> [f64; 3]| {
-        run.samples
-            .iter()
-            .map(|s| Vector3::from(f(s)).norm())
-            .fold(0.0f64, f64::max)
-    };
     serde_json::json!({
         "grip_driven": {
             "settled": sample_json(&run.settled),
@@ -834,8 +943,10 @@ pub fn run_json(run: &GripDrivenRun) -> serde_json::Value {
             "lead_m": extremes_json(&run.lead),
             "droop_m": extremes_json(&run.droop),
             "twist_rad": extremes_json(&run.twist),
-            "peak_grip_force_n": peak(&|s| s.grip_force_world_n),
-            "peak_grip_torque_nm": peak(&|s| s.grip_torque_world_nm),
+            "peak_grip_force_n": run.peak_grip_force_n.0,
+            "peak_grip_force_t_s": run.peak_grip_force_n.1,
+            "peak_grip_torque_nm": run.peak_grip_torque_nm.0,
+            "peak_grip_torque_t_s": run.peak_grip_torque_nm.1,
             "delivery_time_s": run.delivery_instant.time_s(),
             "delivery_instant": run.delivery_instant.describe(),
             "at_delivery": sample_json(&run.at_delivery),

@@ -399,6 +399,12 @@ impl Shaft {
         .unwrap_or(0)
     }
 
+    /// The highest polynomial degrees on a smooth piece of the area and of the area moment
+    /// (hence of the mass and of the rotary inertia per length).
+    pub fn mass_piece_degrees(&self) -> (usize, usize) {
+        (self.area.piece_degree(), self.area_moment.piece_degree())
+    }
+
     /// Integrates `f(x)` over `[a, b]` by composite Gauss-Legendre, split at the
     /// breakpoints, with `points` per piece.
     pub fn integrate(&self, a: f64, b: f64, points: usize, mut f: impl FnMut(f64) -> f64) -> f64 {

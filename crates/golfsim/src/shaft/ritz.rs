@@ -216,6 +216,7 @@ pub struct RitzBeam {
     basis: ShapeBasis,
     damping_beta_s: f64,
     points: Vec<QuadraturePoint>,
+    mass_points: Vec<QuadraturePoint>,
     inner_gauss: (Vec<f64>, Vec<f64>),
     mass: DMatrix<f64>,
     stiffness: DMatrix<f64>,
@@ -283,18 +284,28 @@ impl RitzBeam {
         let mut edges = vec![x0];
         edges.extend(shaft.breakpoints(x0, x0 + length));
         edges.push(x0 + length);
-        let mut points = Vec::with_capacity(n_gauss * (edges.len() - 1));
-        for e in edges.windows(2) {
-            let (mid, half) = (0.5 * (e[0] + e[1]), 0.5 * (e[1] - e[0]));
-            for (x, w) in gx.iter().zip(&gw) {
-                let xb = mid + half * x;
-                points.push(QuadraturePoint {
-                    s_m: xb - x0,
-                    weight_m: w * half,
-                    section: shaft.section(xb),
-                });
+        let composite = |(gx, gw): &(Vec<f64>, Vec<f64>)| -> Vec<QuadraturePoint> {
+            let mut points = Vec::with_capacity(gx.len() * (edges.len() - 1));
+            for e in edges.windows(2) {
+                let (mid, half) = (0.5 * (e[0] + e[1]), 0.5 * (e[1] - e[0]));
+                for (x, w) in gx.iter().zip(gw) {
+                    let xb = mid + half * x;
+                    points.push(QuadraturePoint {
+                        s_m: xb - x0,
+                        weight_m: w * half,
+                        section: shaft.section(xb),
+                    });
+                }
             }
-        }
+            points
+        };
+        let points = composite(&(gx, gw));
+        let n_mass = Self::mass_gauss_points(shaft.mass_piece_degrees(), counts).min(n_gauss);
+        let mass_points = if n_mass == n_gauss {
+            points.clone()
+        } else {
+            composite(&quadrature::gauss_legendre(n_mass))
+        };
 
         let (na, nt) = (counts.axial, counts.torsion);
         let mut ig = ShapeIntegrals {
@@ -414,6 +425,7 @@ impl RitzBeam {
             basis,
             damping_beta_s: shaft.params().damping_beta_s,
             points,
+            mass_points,
             inner_gauss,
             mass,
             stiffness,
@@ -523,6 +535,32 @@ impl RitzBeam {
     /// Shape integrals for the floating-frame terms.
     pub fn integrals(&self) -> &ShapeIntegrals {
         &self.integrals
+    }
+
+    /// Gauss points per smooth piece that integrate the inertial terms of the beam as a
+    /// flexible body exactly where they are polynomials in `s` (docs/shaft.md, "Mass
+    /// elements"), for an area of degree `d_a` and an area moment of degree `d_i` on each
+    /// piece: the translational terms are the mass per length (degree `d_a`) times products
+    /// of two position partials of degree `max(n_a, 2 n_b + 1)` (the foreshortening
+    /// `s_f = eta^T H(s) eta / 2`, `H` of degree `2 n_b + 1`, dominates), the rotary ones
+    /// the rotary inertia per length (degree `d_i`) times products of two angular partials
+    /// of degree `max(n_t, 2 n_b)` (the bend-twist term `int w' v''`). The trigonometric
+    /// factors of the exact section rotation are not polynomial; they only weight the small
+    /// rotary inertia.
+    pub fn mass_gauss_points((d_a, d_i): (usize, usize), counts: RitzCounts) -> usize {
+        let nb = counts.bending_v.max(counts.bending_w);
+        let position = counts.axial.max(if nb > 0 { 2 * nb + 1 } else { 0 });
+        let angle = counts.torsion.max(2 * nb);
+        let degree = (d_a + 2 * position).max(d_i + 2 * angle);
+        degree / 2 + 1
+    }
+
+    /// The quadrature points of the flexible body's mass elements: the
+    /// [`mass_gauss_points`](Self::mass_gauss_points) rule on the same pieces, or the
+    /// stiffness rule's points where that has fewer (it then leaves the highest foreshortening
+    /// terms inexact, as before this rule: `u0555` and up on the default shaft).
+    pub fn mass_quadrature_points(&self) -> &[QuadraturePoint] {
+        &self.mass_points
     }
 
     /// The quadrature points (with section properties) behind every integral.
