@@ -2,7 +2,7 @@
 //! chosen Ritz count, repeated: solver statistics and wall time per swing (for callgrind and
 //! quick comparisons; the criterion numbers are in `benches/grip_driven.rs`).
 //!
-//! `RTOL=1e-6 SAMPLE_DT=1e-3 cargo run --release --example grip_profile -- [uABCD] [repeats]`
+//! `RTOL=1e-4 SAMPLE_DT=2e-3 METHOD=dp45|sdirk4|ros34pw2 cargo run --release --example grip_profile -- [uABCD] [repeats]`
 use std::time::Instant;
 
 use golfsim::club::assembly::{ClubAssembly, ShaftModel};
@@ -30,6 +30,14 @@ fn main() {
     let mut opts = GripDrivenOptions::default();
     if let Ok(r) = std::env::var("RTOL") {
         opts.rtol = r.parse().expect("RTOL");
+    }
+    if let Ok(m) = std::env::var("METHOD") {
+        opts.method = match m.as_str() {
+            "dp45" => golfsim::ode::MethodChoice::DormandPrince45,
+            "sdirk4" => golfsim::ode::MethodChoice::Sdirk4,
+            "ros34pw2" => golfsim::ode::MethodChoice::Ros34pw2,
+            other => panic!("METHOD = {other}: dp45, sdirk4 or ros34pw2"),
+        };
     }
     if let Ok(r) = std::env::var("SAMPLE_DT") {
         opts.sample_dt_s = r.parse().expect("SAMPLE_DT");
