@@ -205,17 +205,11 @@ fn print_summary(args: &GripArgs, kinematics: &GripKinematics, run: &GripDrivenR
         "  grip force (grip frame)  ({:+.1}, {:+.1}, {:+.1}) N, torque ({:+.2}, {:+.2}, {:+.2}) N m",
         f[0], f[1], f[2], m[0], m[1], m[2]
     );
-    let peak_force = run
-        .samples
-        .iter()
-        .map(|s| nalgebra::Vector3::from(s.grip_force_world_n).norm())
-        .fold(0.0f64, f64::max);
-    let peak_torque = run
-        .samples
-        .iter()
-        .map(|s| nalgebra::Vector3::from(s.grip_torque_world_nm).norm())
-        .fold(0.0f64, f64::max);
-    println!("peak grip force {peak_force:.1} N, peak grip torque {peak_torque:.2} N m");
+    let ((force, t_force), (torque, t_torque)) = (run.peak_grip_force_n, run.peak_grip_torque_nm);
+    println!(
+        "peak grip force {force:.1} N at {t_force:.4} s, peak grip torque {torque:.2} N m at \
+         {t_torque:.4} s"
+    );
     println!(
         "integration: {} steps ({} rejected), {} evaluations",
         run.stats.accepted_steps, run.stats.rejected_steps, run.stats.rhs_evaluations

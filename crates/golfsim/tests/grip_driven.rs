@@ -43,6 +43,15 @@ fn run_trajectory(a: &ClubAssembly, rtol: f64) -> GripDrivenRun {
         .unwrap()
 }
 
+/// The shipped example grip motion (models/grip_swing_example.csv) and its warnings.
+fn example_file() -> (GripKinematics, Vec<String>) {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/grip_swing_example.csv"
+    );
+    GripKinematics::from_csv_path(path.as_ref(), &KinematicsRules::default()).unwrap()
+}
+
 /// Samples the analytic motion every `h`, writes it as CSV text, reads it back.
 fn through_csv(h: f64) -> GripKinematics {
     let (m, (t0, t1)) = swing();
@@ -250,11 +259,7 @@ fn the_shipped_example_file_is_valid_and_drives_the_rigid_club_along_the_golfers
     // simulated golfer's, examples/grip_motion.rs) moves the rigid club's head CG along the
     // golfer's recorded head path: the same frames and conventions (1 mm at the samples,
     // where the spline passes through the knots exactly; the file holds 13 digits).
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/grip_swing_example.csv"
-    );
-    let (k, w) = GripKinematics::from_csv_path(path.as_ref(), &KinematicsRules::default()).unwrap();
+    let (k, w) = example_file();
     assert!(w.is_empty(), "{w:?}");
     assert!(k.times_s.len() > 1000);
     let (t0, t1) = k.time_span_s();
@@ -449,11 +454,7 @@ fn ritz_with_bend_twist_term_and_chain_agree_on_head_and_elastic_twist_of_the_ha
 /// twist of the history by under 0.1 mm and 0.01 deg.
 #[test]
 fn default_tolerance_is_converged_on_the_example_swing_halving_moves_speed_under_0_01_kmh() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/grip_swing_example.csv"
-    );
-    let (k, _) = GripKinematics::from_csv_path(path.as_ref(), &KinematicsRules::default()).unwrap();
+    let (k, _) = example_file();
     let base = GripDrivenOptions::default();
     let half = GripDrivenOptions {
         rtol: base.rtol / 2.0,
