@@ -19,5 +19,6 @@ pub mod optimize;
 pub mod output;
 pub mod params;
 pub mod plot;
+pub mod search;
 pub mod shaft;
 pub mod units;

@@ -40,6 +40,7 @@ use crate::multibody::{
 use crate::ode::{
     integrate, MethodChoice, OdeSystem, Record, Solution, SolverError, SolverOptions,
 };
+use crate::search::brent_maximise;
 
 /// Options of a grip-driven run.
 #[derive(Clone, Debug, PartialEq)]
@@ -507,7 +508,7 @@ impl GripDrivenClub {
 
     /// The extremes of lead, droop and twist on the continuous solution, and the peak
     /// magnitudes of the grip force and torque: each sampled extreme refined by
-    /// [`golden_section_max`] between its neighbouring samples (kinematics only for the
+    /// [`refine_max`] between its neighbouring samples (kinematics only for the
     /// deflections, the inverse dynamics for the loads), so they do not depend on the
     /// history's spacing.
     fn refined_extremes(
@@ -517,22 +518,26 @@ impl GripDrivenClub {
         y: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<RefinedExtremes, GripDrivenError> {
-        let neighbours = |t: f64| {
+        // The sample of the extreme and its neighbours (the history's ends stand in for a
+        // missing neighbour).
+        let around = |t: f64| {
             let i = samples
                 .iter()
                 .position(|s| s.t_s == t)
                 .expect("an extreme is a sample");
             (
-                samples[i.saturating_sub(1)].t_s,
-                samples[(i + 1).min(samples.len() - 1)].t_s,
+                &samples[i.saturating_sub(1)],
+                &samples[i],
+                &samples[(i + 1).min(samples.len() - 1)],
             )
         };
         let pick = |s: &GripDrivenSample, which: usize| [s.lead_m, s.droop_m, s.twist_rad][which];
         let mut out = [0, 1, 2].map(|which| Extremes::of(samples, |s| pick(s, which)));
         for (which, e) in out.iter_mut().enumerate() {
             for sign in [1.0, -1.0] {
-                let (a, b) = neighbours(if sign > 0.0 { e.max_t_s } else { e.min_t_s });
-                let (t, f) = golden_section_max(a, b, |t| {
+                let (sa, sx, sb) = around(if sign > 0.0 { e.max_t_s } else { e.min_t_s });
+                let known = |s: &GripDrivenSample| (s.t_s, sign * pick(s, which));
+                let (t, f) = refine_max(known(sa), known(sx), known(sb), |t| {
                     let st = self.state_at(sol, t, y)?;
                     self.model.kinematics(&st, scratch);
                     Ok(sign * self.deflections(scratch)[which])
@@ -553,16 +558,13 @@ impl GripDrivenClub {
                 .iter()
                 .max_by(|a, b| norm(a).total_cmp(&norm(b)))
                 .expect("at least one sample");
-            let (a, b) = neighbours(best.t_s);
-            let (t, f) = golden_section_max(a, b, |t| {
+            let (sa, sx, sb) = around(best.t_s);
+            let known = |s: &GripDrivenSample| (s.t_s, norm(s));
+            let (t, f) = refine_max(known(sa), known(sx), known(sb), |t| {
                 let st = self.state_at(sol, t, y)?;
                 Ok(norm(&self.sample(&st, scratch)?))
             })?;
-            *peak = if f > norm(best) {
-                (f, t)
-            } else {
-                (norm(best), best.t_s)
-            };
+            *peak = (f, t);
         }
         Ok((out, loads))
     }
@@ -811,28 +813,45 @@ impl GripDrivenClub {
 /// times.
 type RefinedExtremes = ([Extremes; 3], [(f64, f64); 2]);
 
-/// The maximum of `f` on `[a, b]` by golden-section search down to a bracket of 1e-7 s
-/// (`f` unimodal there: between the samples either side of a sampled extreme), as `(t, f)`.
-fn golden_section_max(
-    mut a: f64,
-    mut b: f64,
+/// The maximum of `f` on `[a, b]` around the sample `x` (its value `fx`; the ends' values
+/// `fa`, `fb`, all three already known from the history) by Brent's search
+/// ([`brent_maximise`]) down to a bracket of 1e-7 s, as `(t, f)`; `f` unimodal there (between
+/// the samples either side of a sampled extreme). The first error of `f` is returned.
+fn refine_max(
+    (a, fa): (f64, f64),
+    (x, fx): (f64, f64),
+    (b, fb): (f64, f64),
     mut f: impl FnMut(f64) -> Result<f64, GripDrivenError>,
 ) -> Result<(f64, f64), GripDrivenError> {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
-    let (mut c, mut d) = (b - INV_PHI * (b - a), a + INV_PHI * (b - a));
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > 1e-7 {
-        if fc > fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - INV_PHI * (b - a);
-            fc = f(c)?;
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + INV_PHI * (b - a);
-            fd = f(d)?;
-        }
+    let mut error = None;
+    let best = brent_maximise(
+        |t| {
+            if t == x {
+                return fx;
+            }
+            if t == a {
+                return fa;
+            }
+            if t == b {
+                return fb;
+            }
+            match f(t) {
+                Ok(v) => v,
+                Err(e) => {
+                    error.get_or_insert(e);
+                    f64::NEG_INFINITY
+                }
+            }
+        },
+        a,
+        b,
+        x,
+        1e-7,
+    );
+    match error {
+        Some(e) => Err(e),
+        None => Ok(best),
     }
-    Ok(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
 /// The columns of the history CSV.
