@@ -56,8 +56,10 @@ pub struct GripDrivenOptions {
     /// higher shaft modes overdamped and stiff (docs/shaft.md).
     pub method: MethodChoice,
     /// Spacing of the recorded history [s]. Default 2e-3 (500 Hz, the rate of a motion
-    /// capture). The extremes and peak loads are located on the continuous solution and do
-    /// not depend on it; the delivery is bracketed on the history and then located on it.
+    /// capture). The extremes and peak loads are located on the continuous solution around
+    /// their samples, so they do not depend on it while it resolves which local extreme is
+    /// the global one (10 ms and finer on the example swing); the delivery is bracketed on
+    /// the history and then located on the continuous solution.
     pub sample_dt_s: f64,
     /// When the delivery is taken.
     pub delivery_at: DeliveryAt,
