@@ -8,7 +8,7 @@ use golfsim::club::assembly::{ClubAssembly, ShaftModel};
 use golfsim::club::{Clubhead, HeadParams};
 use golfsim::multibody::PoseTrajectory;
 use golfsim::shaft::grip_driven::{
-    DeliveryAt, GripDrivenClub, GripDrivenOptions, GripDrivenRun, SwingLikeGrip,
+    DeliveryAt, GripDrivenClub, GripDrivenOptions, GripDrivenRun, GripDrivenSample, SwingLikeGrip,
 };
 use golfsim::shaft::grip_kinematics::{GripKinematics, KinematicsRules};
 use golfsim::shaft::{Profile, RitzCounts, ShaftParams};
@@ -545,23 +545,23 @@ fn extremes_and_peak_loads_do_not_depend_on_the_history_spacing_1e_9() {
             );
         }
     }
-    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    // The largest sampled magnitude of a load of the fine history.
+    let largest = |load: fn(&GripDrivenSample) -> [f64; 3]| {
+        fine.samples
+            .iter()
+            .map(|s| load(s).iter().map(|x| x * x).sum::<f64>().sqrt())
+            .fold(0.0, f64::max)
+    };
     for (c, f, largest_sample) in [
         (
             coarse.peak_grip_force_n,
             fine.peak_grip_force_n,
-            fine.samples
-                .iter()
-                .map(|s| norm(s.grip_force_world_n))
-                .fold(0.0, f64::max),
+            largest(|s| s.grip_force_world_n),
         ),
         (
             coarse.peak_grip_torque_nm,
             fine.peak_grip_torque_nm,
-            fine.samples
-                .iter()
-                .map(|s| norm(s.grip_torque_world_nm))
-                .fold(0.0, f64::max),
+            largest(|s| s.grip_torque_world_nm),
         ),
     ] {
         assert!(

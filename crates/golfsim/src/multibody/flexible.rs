@@ -212,12 +212,12 @@ pub struct FlexibleTerms {
     pub(crate) n_el: usize,
     pub(crate) n_att: usize,
     kin: PoseKinematics,
-    /// Partial velocities, `(n_el + n_att) x n_e`, row-major by pose.
+    /// The attachments' partial velocities `S_a` as spatial motions at `F`'s origin,
+    /// `n_att x n_e`, row-major by attachment (the element sums need none: they work with
+    /// the centres' partial velocities).
     phi: Vec<Motion>,
-    /// `phi eta'` per pose.
+    /// Velocity relative to `F` of each pose (spatial, at `F`'s origin).
     pub(crate) vel_rel: Vec<Motion>,
-    /// `phi' eta'` per pose (velocity-product acceleration relative to `F`).
-    phidot: Vec<Motion>,
     /// Spatial inertia of each element about `F`.
     pub(crate) element_inertia: Vec<Inertia>,
     /// `(j_r, j_a - j_r)` of each element whose inertia is `diag(j_a, j_r, j_r)` in its
@@ -237,8 +237,6 @@ pub struct FlexibleTerms {
     pub bias_e: Vec<f64>,
     /// `A_X_F(eta)` of each attachment.
     pub attachment_transform: Vec<Transform>,
-    /// Where the attachments' partial velocities `S_a` start in `phi`.
-    pub(crate) att_phi_offset: usize,
     /// Attachment velocity-product acceleration `c_a = S_a' eta' + V x (S_a eta')`.
     pub attachment_bias: Vec<Motion>,
     /// Composite inertia of the subtrees on each attachment, about `F` (CRBA).
@@ -286,9 +284,8 @@ impl FlexibleTerms {
             n_el,
             n_att,
             kin: PoseKinematics::new(body),
-            phi: vec![Motion::zero(); np * n_e],
+            phi: vec![Motion::zero(); n_att * n_e],
             vel_rel: vec![Motion::zero(); np],
-            phidot: vec![Motion::zero(); np],
             element_inertia: vec![Inertia::zero(); n_el],
             axisymmetric: body
                 .mass_elements()
@@ -306,7 +303,6 @@ impl FlexibleTerms {
             bias_force: Force::zero(),
             bias_e: vec![0.0; n_e],
             attachment_transform: vec![Transform::identity(); n_att],
-            att_phi_offset: n_el * n_e,
             attachment_bias: vec![Motion::zero(); n_att],
             attachment_composite: vec![Inertia::zero(); n_att],
             momentum: vec![Force::zero(); n_e],
@@ -318,7 +314,7 @@ impl FlexibleTerms {
     /// `S_a` column `j` of attachment `a`.
     #[inline]
     pub fn attachment_partial(&self, a: usize, j: usize) -> &Motion {
-        &self.phi[self.att_phi_offset + a * self.n_e + j]
+        &self.phi[a * self.n_e + j]
     }
     /// Velocity of attachment `a` relative to `F` (`S_a eta'`).
     #[inline]
@@ -347,24 +343,28 @@ impl FlexibleTerms {
         v_frame: &Motion,
     ) {
         let (n_e, n_el) = (self.n_e, self.n_el);
-        let np = n_el + self.n_att;
         if !body.kinematics(eta, eta_dot, &mut self.kin) {
             self.kin.differentiate(body, eta, eta_dot);
         }
-        // Attachments: partial velocities, relative velocity and velocity-product acceleration
-        // as spatial motions at F's origin (the tree's child bodies use them).
+        // Attachments (the tree's child bodies sit on them): pose, partial velocities,
+        // relative velocity and the velocity-product acceleration
+        // `c_a = S_a' eta' + V x (S_a eta')`, as spatial motions at F's origin.
         let kin = &self.kin;
-        for k in n_el..np {
+        for a in 0..self.n_att {
+            let k = n_el + a;
             let p = kin.position[k];
             for j in 0..n_e {
                 let w = kin.partial_angular[k * n_e + j];
-                self.phi[k * n_e + j] =
+                self.phi[a * n_e + j] =
                     Motion::new(w, kin.partial_linear[k * n_e + j] - w.cross(&p));
             }
             let (w, dp) = (kin.angular_velocity[k], kin.linear_velocity[k]);
             let wd = kin.angular_bias[k];
-            self.vel_rel[k] = Motion::new(w, dp - w.cross(&p));
-            self.phidot[k] = Motion::new(wd, kin.linear_bias[k] - wd.cross(&p) - w.cross(&dp));
+            let vel_rel = Motion::new(w, dp - w.cross(&p));
+            let phidot = Motion::new(wd, kin.linear_bias[k] - wd.cross(&p) - w.cross(&dp));
+            self.vel_rel[k] = vel_rel;
+            self.attachment_transform[a] = Transform::from_pose(&kin.rotation[k], &p);
+            self.attachment_bias[a] = phidot + v_frame.cross_motion(&vel_rel);
         }
         // Element sums, each element a rigid body at its centre of mass `p` (its pose origin)
         // with rotational inertia `J = R J_e R^T` about it. In these terms (docs/multibody.md,
@@ -435,12 +435,6 @@ impl FlexibleTerms {
             for l in 0..j {
                 self.mass_ee[(j, l)] = self.mass_ee[(l, j)];
             }
-        }
-        for a in 0..self.n_att {
-            let k = n_el + a;
-            self.attachment_transform[a] =
-                Transform::from_pose(&self.kin.rotation[k], &self.kin.position[k]);
-            self.attachment_bias[a] = self.phidot[k] + v_frame.cross_motion(&self.vel_rel[k]);
         }
         body.generalized_forces(eta, eta_dot, &mut self.applied);
     }

@@ -268,25 +268,23 @@ pub struct Extremes {
 }
 
 impl Extremes {
-    fn of(samples: &[GripDrivenSample], f: impl Fn(&GripDrivenSample) -> f64) -> Self {
-        let mut e = Extremes {
-            min: f64::INFINITY,
-            min_t_s: 0.0,
-            max: f64::NEG_INFINITY,
-            max_t_s: 0.0,
-        };
-        for s in samples {
+    /// The indices of the smallest and the largest `f` over `samples` (the first of equals).
+    fn sample_indices(
+        samples: &[GripDrivenSample],
+        f: impl Fn(&GripDrivenSample) -> f64,
+    ) -> (usize, usize) {
+        let first = f(&samples[0]);
+        let ((mut lo, mut lo_v), (mut hi, mut hi_v)) = ((0, first), (0, first));
+        for (i, s) in samples.iter().enumerate().skip(1) {
             let x = f(s);
-            if x < e.min {
-                e.min = x;
-                e.min_t_s = s.t_s;
+            if x < lo_v {
+                (lo, lo_v) = (i, x);
             }
-            if x > e.max {
-                e.max = x;
-                e.max_t_s = s.t_s;
+            if x > hi_v {
+                (hi, hi_v) = (i, x);
             }
         }
-        e
+        (lo, hi)
     }
     /// The larger magnitude of the two.
     pub fn peak_abs(&self) -> f64 {
@@ -520,33 +518,35 @@ impl GripDrivenClub {
         y: &mut [f64],
         scratch: &mut Scratch,
     ) -> Result<RefinedExtremes, GripDrivenError> {
-        // The sample of the extreme and its neighbours (the history's ends stand in for a
-        // missing neighbour).
-        let around = |t: f64| {
-            let i = samples
-                .iter()
-                .position(|s| s.t_s == t)
-                .expect("an extreme is a sample");
+        // Sample `i` of an extreme and its neighbours (the history's ends stand in for a
+        // missing neighbour), as (time, value) under `f`.
+        let around = |i: usize, f: &dyn Fn(&GripDrivenSample) -> f64| {
+            let at = |s: &GripDrivenSample| (s.t_s, f(s));
             (
-                &samples[i.saturating_sub(1)],
-                &samples[i],
-                &samples[(i + 1).min(samples.len() - 1)],
+                at(&samples[i.saturating_sub(1)]),
+                at(&samples[i]),
+                at(&samples[(i + 1).min(samples.len() - 1)]),
             )
         };
         let pick = |s: &GripDrivenSample, which: usize| [s.lead_m, s.droop_m, s.twist_rad][which];
-        let mut out = [0, 1, 2].map(|which| Extremes::of(samples, |s| pick(s, which)));
+        let mut out = [Extremes {
+            min: 0.0,
+            min_t_s: 0.0,
+            max: 0.0,
+            max_t_s: 0.0,
+        }; 3];
         for (which, e) in out.iter_mut().enumerate() {
-            for sign in [1.0, -1.0] {
-                let (sa, sx, sb) = around(if sign > 0.0 { e.max_t_s } else { e.min_t_s });
-                let known = |s: &GripDrivenSample| (s.t_s, sign * pick(s, which));
-                let (t, f) = refine_max(known(sa), known(sx), known(sb), |t| {
+            let (lo, hi) = Extremes::sample_indices(samples, |s| pick(s, which));
+            for (sign, i) in [(1.0, hi), (-1.0, lo)] {
+                let (a, x, b) = around(i, &|s| sign * pick(s, which));
+                let (t, f) = refine_max(a, x, b, |t| {
                     let st = self.state_at(sol, t, y)?;
                     self.model.kinematics(&st, scratch);
                     Ok(sign * self.deflections(scratch)[which])
                 })?;
-                if sign > 0.0 && f > e.max {
+                if sign > 0.0 {
                     (e.max, e.max_t_s) = (f, t);
-                } else if sign < 0.0 && -f < e.min {
+                } else {
                     (e.min, e.min_t_s) = (-f, t);
                 }
             }
@@ -556,13 +556,9 @@ impl GripDrivenClub {
             let norm = |s: &GripDrivenSample| {
                 Vector3::from([s.grip_force_world_n, s.grip_torque_world_nm][which]).norm()
             };
-            let best = samples
-                .iter()
-                .max_by(|a, b| norm(a).total_cmp(&norm(b)))
-                .expect("at least one sample");
-            let (sa, sx, sb) = around(best.t_s);
-            let known = |s: &GripDrivenSample| (s.t_s, norm(s));
-            let (t, f) = refine_max(known(sa), known(sx), known(sb), |t| {
+            let (_, i) = Extremes::sample_indices(samples, norm);
+            let (a, x, b) = around(i, &norm);
+            let (t, f) = refine_max(a, x, b, |t| {
                 let st = self.state_at(sol, t, y)?;
                 Ok(norm(&self.sample(&st, scratch)?))
             })?;
@@ -818,7 +814,8 @@ type RefinedExtremes = ([Extremes; 3], [(f64, f64); 2]);
 /// The maximum of `f` on `[a, b]` around the sample `x` (its value `fx`; the ends' values
 /// `fa`, `fb`, all three already known from the history) by Brent's search
 /// ([`brent_maximise`]) down to a bracket of 1e-7 s, as `(t, f)`; `f` unimodal there (between
-/// the samples either side of a sampled extreme). The first error of `f` is returned.
+/// the samples either side of a sampled extreme). Never below `fx`: the search keeps its
+/// best point. The first error of `f` is returned.
 fn refine_max(
     (a, fa): (f64, f64),
     (x, fx): (f64, f64),

@@ -216,7 +216,8 @@ pub struct RitzBeam {
     basis: ShapeBasis,
     damping_beta_s: f64,
     points: Vec<QuadraturePoint>,
-    mass_points: Vec<QuadraturePoint>,
+    /// The mass quadrature's points where they differ from `points`.
+    mass_points: Option<Vec<QuadraturePoint>>,
     inner_gauss: (Vec<f64>, Vec<f64>),
     mass: DMatrix<f64>,
     stiffness: DMatrix<f64>,
@@ -301,11 +302,8 @@ impl RitzBeam {
         };
         let points = composite(&(gx, gw));
         let n_mass = Self::mass_gauss_points(shaft.mass_piece_degrees(), counts).min(n_gauss);
-        let mass_points = if n_mass == n_gauss {
-            points.clone()
-        } else {
-            composite(&quadrature::gauss_legendre(n_mass))
-        };
+        let mass_points =
+            (n_mass < n_gauss).then(|| composite(&quadrature::gauss_legendre(n_mass)));
 
         let (na, nt) = (counts.axial, counts.torsion);
         let mut ig = ShapeIntegrals {
@@ -560,7 +558,7 @@ impl RitzBeam {
     /// stiffness rule's points where that has fewer (it then leaves the highest foreshortening
     /// terms inexact, as before this rule: `u0555` and up on the default shaft).
     pub fn mass_quadrature_points(&self) -> &[QuadraturePoint] {
-        &self.mass_points
+        self.mass_points.as_deref().unwrap_or(&self.points)
     }
 
     /// The quadrature points (with section properties) behind every integral.
