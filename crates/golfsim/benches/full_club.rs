@@ -2,9 +2,11 @@
 //! default delivery, loaded grip, with the default Ritz shaft of the full-club impact (u0666,
 //! Legendre), the swing's u0333, the reference u0111 and a rigid shaft (the engine's cost
 //! without elastic coordinates). The flexible shafts at their default integration (the
-//! Rosenbrock-W ROS34PW2 with the shaft's elastic damping in `W`, rtol = atol = 1e-5) and,
-//! for comparison, with Dormand-Prince and SDIRK4 at the rigid models' tolerance (rtol 1e-6,
-//! atol 1e-8; Dormand-Prince was the default until 2026-12-15).
+//! Rosenbrock-W ROS34PW2 with the shaft's elastic damping in `W`, rtol = atol = 1e-5), the
+//! rigid shaft at its default (the exponential method `exp_rk4`, rtol 2e-4, atol 1e-6) and,
+//! for comparison, with Dormand-Prince and SDIRK4 at Dormand-Prince's converged tolerance
+//! (rtol 1e-6, atol 1e-8; Dormand-Prince was the default of the flexible shafts until
+//! 2026-12-15 and of the rigid models until the exponential method).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use golfsim::ball::BallParams;
@@ -17,12 +19,13 @@ use golfsim::shaft::RitzCounts;
 fn model(shaft: FullClubShaft, counts: RitzCounts, method: Option<Method>) -> FullClubImpact {
     let mut impact = ImpactParams::default();
     if let Some(method) = method {
-        // Any host: the rigid models' method and, for a flexible shaft, the same method at
-        // the rigid models' tolerances.
+        // Any host: the method at Dormand-Prince's converged tolerances.
         impact.solver.method = method;
+        impact.solver.rtol = 1e-6;
+        impact.solver.atol = 1e-8;
         impact.solver.flexible_method = method;
-        impact.solver.flexible_rtol = impact.solver.rtol;
-        impact.solver.flexible_atol = impact.solver.atol;
+        impact.solver.flexible_rtol = 1e-6;
+        impact.solver.flexible_atol = 1e-8;
     }
     impact.full_club.shaft = shaft;
     impact.full_club.ritz_coordinates = counts;
@@ -54,6 +57,7 @@ fn full_club(c: &mut Criterion) {
         ("ritz_u0333_dormand_prince", ritz, u3, dp5),
         ("ritz_u0111_default", ritz, u1, None),
         ("rigid_shaft", FullClubShaft::Rigid, u3, None),
+        ("rigid_shaft_dormand_prince", FullClubShaft::Rigid, u3, dp5),
     ] {
         let m = model(shaft, counts, method);
         group.bench_function(name, |b| {

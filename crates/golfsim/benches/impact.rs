@@ -1,6 +1,8 @@
-//! Free-body impact benchmarks: one converged impact at the default tolerance (target at most
-//! 200 us median), the same at the previous, tighter default, the cost of one multibody evaluation of the
-//! impact model in contact (where the time goes), and batch throughput on all cores.
+//! Free-body impact benchmarks: one converged impact at the defaults (the exponential method
+//! `exp_rk4`, rtol 2e-4, atol 1e-6; target at most 200 us median), the same with
+//! Dormand-Prince at its converged tolerance (rtol 1e-6, atol 1e-8, the previous default) and
+//! with the Rosenbrock-W method, the cost of one multibody evaluation of the impact model in
+//! contact (where the time goes), and batch throughput on all cores.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use golfsim::ball::BallParams;
@@ -26,20 +28,21 @@ fn one_impact(c: &mut Criterion) {
     let d = Delivery::default();
     let mut group = c.benchmark_group("impact");
     group.sample_size(20);
-    group.bench_function("one_free_body_impact_default_rtol_1e-6", |b| {
+    group.bench_function("one_free_body_impact_default_exp_rk4_rtol_2e-4", |b| {
         b.iter(|| {
             m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
                 .unwrap()
                 .launch
         })
     });
-    // The previous default (rtol 1e-7, atol 1e-9), for comparison.
+    // The previous default (Dormand-Prince, rtol 1e-6, atol 1e-8), for comparison.
     let tight = m.with_solver(ImpactSolverParams {
-        rtol: 1e-7,
-        atol: 1e-9,
+        rtol: 1e-6,
+        atol: 1e-8,
+        method: golfsim::ode::Method::DormandPrince45,
         ..ImpactSolverParams::default()
     });
-    group.bench_function("one_free_body_impact_rtol_1e-7", |b| {
+    group.bench_function("one_free_body_impact_dormand_prince45_rtol_1e-6", |b| {
         b.iter(|| {
             tight
                 .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)

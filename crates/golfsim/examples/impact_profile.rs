@@ -25,31 +25,57 @@ fn main() {
     let m = FreeBodyImpact::new(
         &HeadParams::default(),
         &BallParams::default(),
-        &ImpactParams::default(),
+        &{
+            let mut p = ImpactParams::default();
+            if let Ok(mu) = std::env::var("MU") {
+                p.contact.friction_coefficient = mu.parse().unwrap();
+            }
+            if let Ok(v) = std::env::var("VTR") {
+                p.contact.transition_velocity_mps = v.parse().unwrap();
+            }
+            p
+        },
         9.81,
     )
     .unwrap();
-    // METHOD=dormand_prince45|sdirk4|ros34pw2 overrides the default method.
+    // METHOD=dormand_prince45|sdirk4|ros34pw2|exprk4 overrides the default method.
     let method = match std::env::var("METHOD").as_deref() {
         Ok("dormand_prince45") => golfsim::ode::Method::DormandPrince45,
         Ok("sdirk4") => golfsim::ode::Method::Sdirk4,
         Ok("ros34pw2") => golfsim::ode::Method::Ros34pw2,
+        Ok("exprk4") => golfsim::ode::Method::ExpRk4,
         _ => defaults.method,
+    };
+    // FLEX_METHOD=ros34pw2|ark436 (with FLEX_RTOL, FLEX_ATOL) for the flexible club.
+    let flexible_method = match std::env::var("FLEX_METHOD").as_deref() {
+        Ok("sdirk4") => golfsim::ode::Method::Sdirk4,
+        _ => defaults.flexible_method,
+    };
+    let env_f64 = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(d)
     };
     let m = m.with_solver(ImpactSolverParams {
         rtol,
         atol,
         method,
+        flexible_method,
+        flexible_rtol: env_f64("FLEX_RTOL", defaults.flexible_rtol),
+        flexible_atol: env_f64("FLEX_ATOL", defaults.flexible_atol),
         ..defaults
     });
     let d = Delivery::default();
     let club_kind = std::env::var("CLUB").unwrap_or_default();
-    if club_kind == "rigid" || club_kind == "ritz" {
+    if club_kind == "rigid" || club_kind == "ritz" || club_kind == "chain" {
         // The full club (loaded grip) instead of the free body: rigid, or the Ritz shaft with
         // COUNTS=uABCD (default: the full-club default).
         let mut impact = ImpactParams::default();
         if club_kind == "rigid" {
             impact.full_club.shaft = golfsim::impact::full_club::FullClubShaft::Rigid;
+        } else if club_kind == "chain" {
+            impact.full_club.shaft = golfsim::impact::full_club::FullClubShaft::Chain;
         } else if let Ok(c) = std::env::var("COUNTS") {
             impact.full_club.ritz_coordinates =
                 golfsim::shaft::RitzCounts::parse(&c).expect("COUNTS=uABCD");

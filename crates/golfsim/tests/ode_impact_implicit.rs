@@ -11,6 +11,11 @@ use golfsim::impact::{
 };
 use golfsim::ode::Method;
 
+/// The tolerances at which Dormand-Prince (and SDIRK4) meet the convergence criterion with
+/// margin: Dormand-Prince's default before the exponential method `exp_rk4` (docs/impact.md).
+const DP45_RTOL: f64 = 1e-6;
+const DP45_ATOL: f64 = 1e-8;
+
 fn model(method: Method, rtol: f64, atol: f64) -> FreeBodyImpact {
     let impact = ImpactParams {
         solver: ImpactSolverParams {
@@ -63,9 +68,8 @@ fn sdirk4_launch_matches_dormand_prince_within_0_01_kmh_and_1_rpm() {
             },
         ),
     ];
-    let default = ImpactSolverParams::default();
-    let explicit = model(Method::DormandPrince45, default.rtol, default.atol);
-    let implicit = model(Method::Sdirk4, default.rtol, default.atol);
+    let explicit = model(Method::DormandPrince45, DP45_RTOL, DP45_ATOL);
+    let implicit = model(Method::Sdirk4, DP45_RTOL, DP45_ATOL);
     let reference = model(Method::DormandPrince45, 1e-10, 1e-12);
     for (name, d) in deliveries {
         let r = reference
@@ -103,12 +107,11 @@ fn sdirk4_launch_matches_dormand_prince_within_0_01_kmh_and_1_rpm() {
 
 #[test]
 fn sdirk4_impact_converges_under_tolerance_halving_within_0_01_kmh_and_1_rpm() {
-    let default = ImpactSolverParams::default();
     let d = Delivery::default();
-    let a = model(Method::Sdirk4, default.rtol, default.atol)
+    let a = model(Method::Sdirk4, DP45_RTOL, DP45_ATOL)
         .simulate(&d, "d", ImpactRecording::OutcomesOnly)
         .unwrap();
-    let b = model(Method::Sdirk4, 0.5 * default.rtol, 0.5 * default.atol)
+    let b = model(Method::Sdirk4, 0.5 * DP45_RTOL, 0.5 * DP45_ATOL)
         .simulate(&d, "d", ImpactRecording::OutcomesOnly)
         .unwrap();
     let (ds, dw) = differences(&a.launch, &b.launch);
@@ -226,9 +229,8 @@ fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
             .attached
             .outcome
     };
-    let default = ImpactSolverParams::default();
     let r = run(with(Method::DormandPrince45, 1e-10, 1e-12));
-    let e = run(with(Method::DormandPrince45, default.rtol, default.atol));
+    let e = run(with(Method::DormandPrince45, DP45_RTOL, DP45_ATOL));
     let w = run(with(Method::Ros34pw2, ROS_RTOL, ROS_ATOL));
     let (dse, dwe) = differences(&e.launch, &r.launch);
     let (dsw, dww) = differences(&w.launch, &r.launch);
@@ -302,7 +304,7 @@ fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in
             "{counts:?}: halving the tolerances moves {dsh:e} km/h, {dwh:e} rpm (0.01, 1)"
         );
         if counts == RitzCounts::uniform(6) {
-            let dp45 = run(explicit(default.rtol, default.atol));
+            let dp45 = run(explicit(DP45_RTOL, DP45_ATOL));
             assert!(
                 10 * w.stats.accepted_steps < 2 * dp45.stats.accepted_steps,
                 "u0666: ROS34PW2 {} steps against DP45's {} at its default tolerance: the \

@@ -445,10 +445,9 @@ impl AttachedImpact {
         let options = SolverOptions {
             rtol,
             atol,
-            record: match recording {
-                ImpactRecording::OutcomesOnly => Record::Nothing,
-                ImpactRecording::History => Record::Steps,
-            },
+            // The continuous solution, for the peak force's refinement and the history's
+            // samples.
+            record: Record::Dense,
             method,
             ..SolverOptions::default()
         };
@@ -512,9 +511,19 @@ impl AttachedImpact {
         let drift = mb
             .constraint_residual(&final_state, &mut scratch)
             .position_m;
+        let peak = system.peak;
+        let (peak_t, peak_f) = refine_peak(&mut system, &solution, &peak)?;
         let mut hosel_history = Vec::new();
-        let mut history = Vec::with_capacity(solution.samples.len());
-        for (t, y) in &solution.samples {
+        let samples = match recording {
+            ImpactRecording::OutcomesOnly => Vec::new(),
+            ImpactRecording::History => history_times(t0, t_end),
+        };
+        let mut history = Vec::with_capacity(samples.len());
+        let mut y = vec![0.0; y_end.len()];
+        for &t in &samples {
+            solution.interpolate(t, &mut y)?;
+            let t = &t;
+            let y = &y;
             let s = system.load(*t, y);
             let k = &s.kinematics;
             let e = self.element.evaluate(k);
@@ -543,8 +552,8 @@ impl AttachedImpact {
                 rest_position_W: initial_ball_centre(mb, initial, self.element.bodies.core),
                 smash_factor: launch.ball_speed_mps / club_speed_mps,
                 contact_time_s: t_end - t0,
-                peak_normal_force_n: system.peak.force_n,
-                peak_time_s: system.peak.t_s - t0,
+                peak_normal_force_n: peak_f,
+                peak_time_s: peak_t - t0,
                 normal_impulse_ns: q[3],
                 normal_cor: -v_n_after / v_n_before,
                 head_velocity_after_W: head_after.v_WG,
@@ -630,19 +639,93 @@ fn host_nq(mb: &Multibody, n_host: usize) -> (usize, usize) {
 /// Number of quadratures appended to the multibody state.
 const QUADRATURES: usize = 4;
 
-/// The largest normal force seen, refined by a parabola through three accepted steps.
+/// Spacing of the recorded history [s] (samples of the continuous solution, both ends
+/// included).
+pub const HISTORY_SPACING_S: f64 = 1e-6;
+
+/// The sample times of a history from `t0` to `t_end`: every [`HISTORY_SPACING_S`] and the
+/// end.
+fn history_times(t0: f64, t_end: f64) -> Vec<f64> {
+    let count = ((t_end - t0) / HISTORY_SPACING_S).floor() as usize;
+    let mut times: Vec<f64> = (0..=count)
+        .map(|i| t0 + i as f64 * HISTORY_SPACING_S)
+        .filter(|&t| t < t_end)
+        .collect();
+    times.push(t_end);
+    times
+}
+
+/// The peak normal force and its time on the continuous solution: Brent's search
+/// ([`crate::search::brent_maximise`]) between the accepted steps around the largest sampled
+/// force, started at the parabola's vertex through the three (to 1e-12 s: the force then
+/// varies by far less than its round-off). Falls back to the tracker's value where the
+/// largest sample has no neighbour on both sides.
+fn refine_peak(
+    system: &mut ImpactSystem<'_>,
+    solution: &ode::Solution,
+    peak: &PeakTracker,
+) -> Result<(f64, f64), ImpactError> {
+    let Some((lo, hi)) = peak.bracket else {
+        return Ok((peak.t_s, peak.force_n));
+    };
+    let impact = system.impact;
+    let mut y = vec![0.0; solution.y.len()];
+    let mut failure = None;
+    let (t, f) = crate::search::brent_maximise(
+        |t| {
+            if let Err(e) = solution.interpolate(t, &mut y) {
+                failure = Some(e);
+                return f64::NEG_INFINITY;
+            }
+            let k = system.kinematics_at(t, &y);
+            impact
+                .element
+                .evaluate(k)
+                .map_or(0.0, |e| e.force.normal_force_n)
+        },
+        lo,
+        hi,
+        peak.t_s.clamp(lo, hi),
+        1e-12,
+    );
+    if let Some(e) = failure {
+        return Err(e.into());
+    }
+    Ok(if f >= peak.force_n {
+        (t, f)
+    } else {
+        (peak.t_s, peak.force_n)
+    })
+}
+
+/// The largest normal force seen, refined by a parabola through three accepted steps, and
+/// the accepted steps around the largest sample (for [`refine_peak`]).
 #[derive(Clone, Copy, Debug, Default)]
 struct PeakTracker {
     samples: [(f64, f64); 3],
     count: usize,
     force_n: f64,
     t_s: f64,
+    /// The largest sample so far and the step before it; its bracket once the next step
+    /// is known.
+    largest: (f64, f64),
+    before_largest: Option<f64>,
+    bracket: Option<(f64, f64)>,
 }
 
 impl PeakTracker {
     fn push(&mut self, t: f64, f: f64) {
+        let previous = (self.count > 0).then_some(self.samples[2].0);
         self.samples = [self.samples[1], self.samples[2], (t, f)];
         self.count += 1;
+        if self.count > 1 && self.samples[1].0 == self.largest.0 {
+            self.bracket = self.before_largest.map(|t0| (t0, t));
+        }
+        if f > self.largest.1 || self.count == 1 {
+            self.largest = (t, f);
+            self.before_largest = previous;
+            self.bracket = None;
+        }
         if f > self.force_n {
             self.force_n = f;
             self.t_s = t;
@@ -884,6 +967,12 @@ impl OdeSystem for ImpactSystem<'_> {
                 }
             }
             if w.dense.is_none() {
+                // D G, the rows of Q in J = U (D G) for the exponential integrator.
+                for r in 0..3 {
+                    for j in 0..nv {
+                        w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
+                    }
+                }
                 let mut a = Matrix3::zeros();
                 for i in 0..3 {
                     for j in 0..3 {
@@ -947,6 +1036,21 @@ impl OdeSystem for ImpactSystem<'_> {
         for (c, x) in bv.iter_mut().enumerate() {
             *x += w.u[c] * z[0] + w.u[nv + c] * z[1] + w.u[2 * nv + c] * z[2];
         }
+    }
+
+    fn low_rank_w(&self) -> Option<ode::LowRankW<'_>> {
+        let w = &self.w;
+        if w.dense.is_some() {
+            return None;
+        }
+        let mb = &self.impact.multibody;
+        Some(ode::LowRankW {
+            offset: mb.nq(),
+            len: mb.nv(),
+            rank: if w.active { 3 } else { 0 },
+            p: &w.u,
+            q: &w.dg,
+        })
     }
 
     fn event_count(&self) -> usize {

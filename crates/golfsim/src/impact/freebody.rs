@@ -50,14 +50,12 @@ use crate::ode::{self, Method, SolverStats};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImpactSolverParams {
-    /// Relative tolerance of the Dormand-Prince integrator. Default 1e-6: halving it moves
-    /// ball speed by far less than 0.01 km/h and spin by far less than 1 rpm, the
-    /// convergence criterion of 04-impact.md (tests/impact_freebody.rs, docs/impact.md). The
-    /// step count is set by stability (the friction's viscous regime while the cover rolls on
-    /// the face), not accuracy, below about 1e-6: tighter tolerances cost steps and buy
-    /// nothing the criterion asks for.
+    /// Relative tolerance. Default 5e-5 (with the default `exp_rk4`): halving both
+    /// tolerances moves ball speed by at most 2.0e-3 km/h and spin by at most 0.11 rpm on
+    /// the convergence test's deliveries, free head and rigid club (the criterion of
+    /// 04-impact.md is 0.01 km/h and 1 rpm; tests/impact_freebody.rs, docs/impact.md).
     pub rtol: f64,
-    /// Absolute tolerance (state units: m, rad, m/s, rad/s, J, N s). Default 1e-8.
+    /// Absolute tolerance (state units: m, rad, m/s, rad/s, J, N s). Default 1e-6.
     pub atol: f64,
     /// The longest contact accepted [s]; a contact that lasts longer is an error. Default
     /// 0.003 (six times the literature's longest, 04-impact.md).
@@ -67,12 +65,14 @@ pub struct ImpactSolverParams {
     /// without it (reported by each impact as `constraint_drift_m`), and projecting costs an
     /// extra evaluation per step.
     pub projection: bool,
-    /// Integration method (`dormand_prince45`, `sdirk4` or `ros34pw2`). Default
-    /// `dormand_prince45`: see docs/integrators.md and docs/impact.md for the measured
-    /// comparison on this problem. `ros34pw2` (the Rosenbrock-W method with the contact's
-    /// structured Jacobian) meets the convergence criterion at `rtol = atol = 1e-5`; it takes
-    /// about 23 % fewer evaluations than the default but costs 7 to 16 % more instructions
-    /// per impact (free body and rigid full club alike).
+    /// Integration method of models without flexible bodies (the free head, the rigid
+    /// club): `exp_rk4`, `dormand_prince45`, `sdirk4` or `ros34pw2`. Default `exp_rk4`, the
+    /// exponential Runge-Kutta method of stiff order 4 that integrates the contact's
+    /// velocity-dependent force (the sticking friction: rates near 1.7e6 1/s) exactly and
+    /// the rest explicitly: 2.4 times fewer instructions per free-body impact than
+    /// Dormand-Prince at its converged tolerance (1e-6), which the friction holds at its
+    /// stability limit (steps of about 2 us while the cover rolls on the face). Measured
+    /// comparison in docs/impact.md and docs/integrators.md.
     pub method: Method,
     /// Integration method when the model has flexible bodies (the Ritz shaft: full-club
     /// impacts, the drive's strikes with `drive.shaft = "ritz"`). Default `ros34pw2`: the
@@ -93,11 +93,11 @@ pub struct ImpactSolverParams {
 impl Default for ImpactSolverParams {
     fn default() -> Self {
         Self {
-            rtol: 1e-6,
-            atol: 1e-8,
+            rtol: 2e-4,
+            atol: 1e-6,
             max_contact_time_s: 0.003,
             projection: false,
-            method: Method::DormandPrince45,
+            method: Method::ExpRk4,
             flexible_method: Method::Ros34pw2,
             flexible_rtol: 1e-5,
             flexible_atol: 1e-5,

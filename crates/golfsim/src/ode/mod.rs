@@ -20,6 +20,7 @@ use std::fmt;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+mod exprk;
 pub(crate) mod lu;
 mod rosenbrock;
 mod sdirk;
@@ -42,6 +43,12 @@ pub enum Method {
     /// system's own structured solver ([`OdeSystem::prepare_w`]) or a dense Jacobian and LU.
     /// Cubic Hermite dense output.
     Ros34pw2,
+    /// Exponential Runge-Kutta method of stiff order 4 (Hochbruck & Ostermann 2005, five
+    /// stages) with an embedded estimate of stiff order 3, for systems whose stiff part is
+    /// a low-rank linear map ([`OdeSystem::low_rank_w`]: the impact's contact), integrated
+    /// exactly through `phi` functions of a 3 x 3 matrix; without one it is an explicit
+    /// Runge-Kutta method of order 4. Cubic Hermite dense output.
+    ExpRk4,
 }
 
 /// Above this rate `|lambda|` [1/s] of its fastest mode a swing is integrated implicitly
@@ -132,6 +139,27 @@ pub trait OdeSystem {
     /// Solves `(I - h_gamma J) x = b` in place (`b` becomes `x`) with the `J` of the last
     /// [`Self::prepare_w`] that returned true.
     fn solve_w(&mut self, _h_gamma: f64, _b: &mut [f64]) {}
+    /// The `J` of the last [`Self::prepare_w`] that returned true as a low-rank product, for
+    /// the exponential integrator; `None` (the default) if it has no such form.
+    fn low_rank_w(&self) -> Option<LowRankW<'_>> {
+        None
+    }
+}
+
+/// A Jacobian approximation `J = P Q` of rank `rank` that acts on the block
+/// `y[offset..offset + len]` of the state only (zero elsewhere).
+#[derive(Clone, Copy, Debug)]
+pub struct LowRankW<'a> {
+    /// First state index of the block.
+    pub offset: usize,
+    /// Length of the block.
+    pub len: usize,
+    /// Rank (at most 3).
+    pub rank: usize,
+    /// The columns of `P`, `len` entries each, one after the other.
+    pub p: &'a [f64],
+    /// The rows of `Q`, `len` entries each, one after the other.
+    pub q: &'a [f64],
 }
 
 /// What the solver keeps of the solution besides its end.
@@ -642,6 +670,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             let tableau = rosenbrock::Transformed::ros34pw2();
             return rosenbrock::integrate(system, t0, y0, t_end, options, &tableau);
         }
+        Method::ExpRk4 => return exprk::integrate(system, t0, y0, t_end, options),
         Method::DormandPrince45 => {}
     }
     let n_events = system.event_count();

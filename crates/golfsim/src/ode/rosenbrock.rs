@@ -348,7 +348,7 @@ fn attempt<S: OdeSystem + ?Sized>(
 
 /// Cubic Hermite interpolant of the step on `(y, f)` at both ends (`w.k[0]` and `w.k[6]`), in
 /// Dormand-Prince's coefficient form (`r5 = 0`).
-fn fill_hermite(w: &mut Work, h: f64) {
+pub(super) fn fill_hermite(w: &mut Work, h: f64) {
     let n = w.n;
     let (r1, rest) = w.dense.split_at_mut(n);
     let (r2, rest) = rest.split_at_mut(n);

@@ -1,0 +1,171 @@
+//! Work and accuracy of the free-body impact's integrators: `impact_method_study [N]` runs,
+//! for each method and tolerance pair of the table below (or `CASES="method:rtol:atol ..."`),
+//! the four deliveries of the convergence test (centre, toe -20 mm, high +10 mm, oblique) and
+//! prints the evaluations, the time per impact (N repeats, default 20), the largest error
+//! against Dormand-Prince at rtol 1e-11 (ball speed km/h, spin rpm), and the largest change
+//! when both tolerances are halved (the criterion of 04-impact.md: < 0.01 km/h, < 1 rpm).
+//! `CLUB=rigid` runs the rigid full club instead.
+
+use golfsim::ball::BallParams;
+use golfsim::club::{ClubParams, HeadParams};
+use golfsim::flight::Launch;
+use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
+use golfsim::impact::{
+    Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
+};
+use golfsim::ode::Method;
+
+fn deliveries() -> Vec<(&'static str, Delivery)> {
+    vec![
+        ("centre", Delivery::default()),
+        (
+            "toe -20 mm",
+            Delivery {
+                impact_heel_toe_mm: -20.0,
+                ..Delivery::default()
+            },
+        ),
+        (
+            "high +10 mm",
+            Delivery {
+                impact_vertical_mm: 10.0,
+                ..Delivery::default()
+            },
+        ),
+        (
+            "oblique",
+            Delivery {
+                club_speed_mps: 48.0,
+                attack_angle_deg: 2.0,
+                club_path_deg: -3.0,
+                face_angle_deg: 2.0,
+                dynamic_loft_deg: 11.0,
+                dynamic_lie_deg: 60.0,
+                closure_rate_rpm: 300.0,
+                loft_rate_rpm: 100.0,
+                lie_rate_rpm: 50.0,
+                impact_heel_toe_mm: 8.0,
+                impact_vertical_mm: 4.0,
+            },
+        ),
+    ]
+}
+
+/// Launch, right-hand-side evaluations and seconds per impact.
+fn run(solver: &ImpactSolverParams, d: &Delivery, repeats: usize) -> (Launch, usize, f64) {
+    let rigid = std::env::var("CLUB").as_deref() == Ok("rigid");
+    let t0 = std::time::Instant::now();
+    let mut out = None;
+    for _ in 0..repeats.max(1) {
+        out = Some(if rigid {
+            let mut impact = ImpactParams::default();
+            impact.full_club.shaft = FullClubShaft::Rigid;
+            let club = FullClubImpact::new(
+                &ClubParams::default(),
+                &BallParams::default(),
+                &impact,
+                9.81,
+            )
+            .unwrap()
+            .with_solver(solver.clone());
+            let o = club
+                .simulate(d, "d", ImpactRecording::OutcomesOnly)
+                .unwrap();
+            (
+                o.attached.outcome.launch,
+                o.attached.outcome.stats.rhs_evaluations,
+            )
+        } else {
+            let m = FreeBodyImpact::new(
+                &HeadParams::default(),
+                &BallParams::default(),
+                &ImpactParams::default(),
+                9.81,
+            )
+            .unwrap()
+            .with_solver(solver.clone());
+            let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
+            (o.launch, o.stats.rhs_evaluations)
+        });
+    }
+    let dt = t0.elapsed().as_secs_f64() / repeats.max(1) as f64;
+    let (launch, evals) = out.unwrap();
+    (launch, evals, dt)
+}
+
+fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
+    let dv = (a.ball_speed_mps - b.ball_speed_mps).abs() * 3.6;
+    let ds = [
+        a.backspin_rpm - b.backspin_rpm,
+        a.sidespin_rpm - b.sidespin_rpm,
+        a.rifle_spin_rpm - b.rifle_spin_rpm,
+    ]
+    .iter()
+    .fold(0.0_f64, |m, x| m.max(x.abs()));
+    (dv, ds)
+}
+
+fn main() {
+    let repeats: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
+    let defaults = ImpactSolverParams::default();
+    let with = |method: Method, rtol: f64, atol: f64| ImpactSolverParams {
+        method,
+        rtol,
+        atol,
+        ..defaults.clone()
+    };
+    let cases: Vec<(Method, f64, f64)> = match std::env::var("CASES") {
+        Ok(s) => s
+            .split_whitespace()
+            .map(|c| {
+                let p: Vec<&str> = c.split(':').collect();
+                let m = match p[0] {
+                    "dp45" => Method::DormandPrince45,
+                    "ros34pw2" => Method::Ros34pw2,
+                    "exprk4" => Method::ExpRk4,
+                    "sdirk4" => Method::Sdirk4,
+                    other => panic!("method {other}"),
+                };
+                (m, p[1].parse().unwrap(), p[2].parse().unwrap())
+            })
+            .collect(),
+        Err(_) => vec![
+            (Method::DormandPrince45, 1e-6, 1e-8),
+            (Method::ExpRk4, 1e-4, 1e-6),
+            (Method::ExpRk4, 5e-5, 1e-6),
+            (Method::ExpRk4, 2.5e-5, 5e-7),
+        ],
+    };
+    let reference: Vec<Launch> = deliveries()
+        .iter()
+        .map(|(_, d)| run(&with(Method::DormandPrince45, 1e-11, 1e-13), d, 1).0)
+        .collect();
+    println!(
+        "method rtol atol | evals (max) | us/impact (mean) | err km/h, rpm | halving km/h, rpm"
+    );
+    for (method, rtol, atol) in cases {
+        let (mut ev, mut us, mut err, mut half) = (0usize, 0.0, (0.0f64, 0.0f64), (0.0f64, 0.0f64));
+        for ((name, d), r) in deliveries().iter().zip(&reference) {
+            let (a, e, dt) = run(&with(method, rtol, atol), d, repeats);
+            let (b, _, _) = run(&with(method, 0.5 * rtol, 0.5 * atol), d, 1);
+            if std::env::var("VERBOSE").is_ok() {
+                let (ev, es) = differences(&a, r);
+                let (hv, hs) = differences(&a, &b);
+                println!("  {name}: {e} evaluations, error {ev:.2e} km/h {es:.2e} rpm, halving {hv:.2e} km/h {hs:.2e} rpm");
+            }
+            ev = ev.max(e);
+            us += dt * 1e6 / 4.0;
+            let (dv, ds) = differences(&a, r);
+            err = (err.0.max(dv), err.1.max(ds));
+            let (dv, ds) = differences(&a, &b);
+            half = (half.0.max(dv), half.1.max(ds));
+        }
+        println!(
+            "{method:?} {rtol:e} {atol:e} | {ev} | {us:.0} | {:.2e}, {:.2e} | {:.2e}, {:.2e}",
+            err.0, err.1, half.0, half.1
+        );
+    }
+}

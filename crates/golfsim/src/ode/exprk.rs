@@ -1,0 +1,584 @@
+//! The exponential Runge-Kutta stepper of Hochbruck & Ostermann (2005; *SIAM J. Numer. Anal.*
+//! 43, 1069-1090, section 5, the five-stage method of stiff order 4), for a system whose
+//! stiff part is a low-rank linear map (the impact's contact: [`OdeSystem::low_rank_w`]).
+//!
+//! The split. Each step writes `f(y) = L (y - y_n) + N(y)` with `L = P Q` the system's
+//! linearisation of its stiff part at the step's start (rank `r`, at most 3: the contact
+//! force's dependence on the relative velocity of the contact point). The linear part is
+//! integrated exactly, through the functions `phi_k(z) = sum_m z^m / (m + k)!`, the rest by
+//! the method's quadrature. Its *stiff* order 4 holds whatever the norm of `L`, as long as
+//! `N` is smooth with a moderate Lipschitz constant (Hochbruck & Ostermann, Theorem 4.7): no
+//! stage-order barrier, unlike the implicit methods (ESDIRK, Rosenbrock), whose local error
+//! falls only like `h^2.6` while the cover sticks to the face (measured with the additive
+//! ARK4(3)6L[2]SA on the impact, which took as many steps as Dormand-Prince; the friction
+//! then acts like the multiplier of a velocity constraint, a near index-2 problem).
+//!
+//! The stages in incremental form (`D_j = N(U_j) - N(y_n)`, `f_n = f(y_n)`, `phi_{k,c}` for
+//! `phi_k(c h L)`):
+//!
+//! ```text
+//! U_2 = y_n + h/2 phi_{1,1/2} f_n
+//! U_3 = y_n + h/2 phi_{1,1/2} f_n + h phi_{2,1/2} D_2
+//! U_4 = y_n + h phi_{1,1} f_n + h phi_{2,1} (D_2 + D_3)
+//! U_5 = y_n + h/2 phi_{1,1/2} f_n + h a_52 (D_2 + D_3) + h a_54 D_4
+//! y_n+1 = y_n + h phi_{1,1} f_n + h b_4 D_4 + h b_5 D_5
+//! ```
+//!
+//! with `a_52 = phi_{2,1/2}/2 - phi_{3,1} + phi_{2,1}/4 - phi_{3,1/2}/2`,
+//! `a_54 = phi_{2,1/2}/4 - a_52`, `b_4 = -phi_{2,1} + 4 phi_{3,1}`, `b_5 = 4 phi_{2,1} -
+//! 8 phi_{3,1}`.
+//!
+//! Error estimate. The method has no embedded pair, and every solution of stiff order 3 built
+//! from its own stages is blind to two of the four trees of order 4 (its nodes are only 0,
+//! 1/2 and 1, and such weights integrate cubics exactly): tried first, it let steps through
+//! whose errors were a hundred times the tolerance on the impact (the energy balance at
+//! rtol 1e-10 closed to 1.4e-6 only). So one more stage, at a fourth node, serves the
+//! estimate: `U_6 = y_n + h/4 phi_{1,1/4} f_n + h/16 phi_{2,1/4} (D_2 + D_3)` (its
+//! `psi_2` vanishes, as for `U_4`, `U_5`), and the embedded solution with weights
+//! `b_4 - 4/3 (phi_2 - 2 phi_3)` on `D_4` and `16/3 (phi_2 - 2 phi_3)` on `D_6` has stiff
+//! order 3 (Hochbruck & Ostermann, Table 5.1) and sees all four trees. The estimate is
+//! `h (phi_{2,1} - 2 phi_{3,1}) (-2/3 D_4 + 4 D_5 - 16/3 D_6)`. Its scale follows the
+//! tolerance again (the energy balance at rtol 1e-10: 3.9e-11).
+//!
+//! The operator functions never form an `n x n` matrix: for `g` analytic,
+//! `g(c h L) = g(0) I + c h P g_1(c h Q P) Q` with `g_1(z) = (g(z) - g(0)) / z`, and
+//! `phi_k(z) = 1/k! + z phi_{k+1}(z)`; so everything reduces to `phi_2 .. phi_4` of the
+//! `r x r` matrix `Z = c h Q P`, computed by a Taylor series at `Z / 2^s` and the doubling
+//! formula `phi_k(2 Z) = 2^-k (e^Z phi_k(Z) + sum_{j=1..k} phi_j(Z) / (k - j)!)` (Skaflestad
+//! & Wright 2009, *Appl. Numer. Math.* 59, 783-799). `Z_1 = 2 Z_1/2`: one more doubling.
+//!
+//! The powers of `1/2` share the matrix functions: `phi_k(Z_1/4)` by the series, then two
+//! doublings for `Z_1/2` and `Z_1`.
+//!
+//! Six evaluations per step (stages 2 to 6 and `f(y_n+1)`, the next step's `f_n`), as many as
+//! Dormand-Prince. Dense output: the cubic Hermite interpolant on `(y, f)` at both ends of
+//! the step.
+
+use nalgebra::Matrix3;
+
+use super::rosenbrock::fill_hermite;
+use super::{
+    all_finite, guard_step, initial_step, Accepted, LowRankW, OdeSystem, Solution, SolverError,
+    SolverOptions, SolverStats, Trace, Work,
+};
+
+/// The largest rank of the low-rank part.
+pub(super) const MAX_RANK: usize = 3;
+
+/// `phi_0 .. phi_4` of a small matrix (the leading `rank x rank` block of 3 x 3 storage).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Phi {
+    pub phi: [Matrix3<f64>; 5],
+}
+
+/// `1 / k!` for `k = 0 ..= 4`.
+const INV_FACTORIAL: [f64; 5] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
+
+impl Phi {
+    /// `phi_0 .. phi_4` of `z` (zero outside the leading `rank x rank` block) and the
+    /// number of doublings `s` used: `phi_4` by its Taylor series to degree 14 at
+    /// `Y = z / 2^s` with `||Y||_1 <= 1` (truncation below `e / 19! < 3e-17`), the others by
+    /// `phi_k(Y) = 1/k! I + Y phi_{k+1}(Y)`, then `s` doublings.
+    pub(super) fn of(z: &Matrix3<f64>) -> (Self, u32) {
+        let norm = (0..3)
+            .map(|c| (0..3).map(|r| z[(r, c)].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let mut s = 0u32;
+        let mut scale = 1.0;
+        while norm * scale > 1.0 {
+            scale *= 0.5;
+            s += 1;
+        }
+        let y = z * scale;
+        const DEGREE: usize = 14;
+        let mut phi = [Matrix3::zeros(); 5];
+        let mut acc = Matrix3::identity() * inv_factorial(DEGREE + 4);
+        for m in (0..DEGREE).rev() {
+            acc = y * acc + Matrix3::identity() * inv_factorial(m + 4);
+        }
+        phi[4] = acc;
+        for k in (0..4).rev() {
+            phi[k] = y * phi[k + 1] + Matrix3::identity() * INV_FACTORIAL[k];
+        }
+        let mut out = Self { phi };
+        for _ in 0..s {
+            out = out.doubled();
+        }
+        (out, s)
+    }
+
+    /// `phi_k(2 Z)` from `phi_k(Z)` (Skaflestad & Wright 2009, (3.2)).
+    pub(super) fn doubled(&self) -> Self {
+        let p = &self.phi;
+        let mut phi = [Matrix3::zeros(); 5];
+        phi[0] = p[0] * p[0];
+        for (k, out) in phi.iter_mut().enumerate().skip(1) {
+            let mut acc = p[0] * p[k];
+            for j in 1..=k {
+                acc += p[j] * INV_FACTORIAL[k - j];
+            }
+            *out = acc * 0.5f64.powi(k as i32);
+        }
+        Self { phi }
+    }
+}
+
+fn inv_factorial(k: usize) -> f64 {
+    (1..=k).fold(1.0, |acc, i| acc / i as f64)
+}
+
+/// An operator function `g(c h L) = g0 I + P C Q` of the step: its value at zero and the
+/// `r x r` matrix `C`.
+#[derive(Clone, Copy, Debug, Default)]
+struct OpFn {
+    g0: f64,
+    c: Matrix3<f64>,
+}
+
+impl OpFn {
+    /// `phi_k(c h L)` from the `phi`s of `Z_c = c h Q P`: `1/k! I + c h P phi_{k+1}(Z_c) Q`.
+    fn phi(k: usize, ch: f64, z: &Phi) -> Self {
+        Self {
+            g0: INV_FACTORIAL[k],
+            c: z.phi[k + 1] * ch,
+        }
+    }
+
+    fn combine(terms: &[(f64, OpFn)]) -> Self {
+        let mut out = OpFn::default();
+        for (w, f) in terms {
+            out.g0 += w * f.g0;
+            out.c += f.c * *w;
+        }
+        out
+    }
+}
+
+/// The operator functions of one step size.
+struct Coefficients {
+    phi1_half: OpFn,
+    phi2_half: OpFn,
+    phi1: OpFn,
+    phi2: OpFn,
+    a52: OpFn,
+    a54: OpFn,
+    b4: OpFn,
+    b5: OpFn,
+    phi1_quarter: OpFn,
+    phi2_quarter: OpFn,
+    gamma: OpFn,
+}
+
+impl Coefficients {
+    /// For step `h` and `QP` (the `r x r` product).
+    fn new(h: f64, qp: &Matrix3<f64>) -> Self {
+        let (quarter, _) = Phi::of(&(qp * (0.25 * h)));
+        let half = quarter.doubled();
+        let full = half.doubled();
+        let phi1_half = OpFn::phi(1, 0.5 * h, &half);
+        let phi2_half = OpFn::phi(2, 0.5 * h, &half);
+        let phi3_half = OpFn::phi(3, 0.5 * h, &half);
+        let phi1 = OpFn::phi(1, h, &full);
+        let phi2 = OpFn::phi(2, h, &full);
+        let phi3 = OpFn::phi(3, h, &full);
+        let a52 = OpFn::combine(&[
+            (0.5, phi2_half),
+            (-1.0, phi3),
+            (0.25, phi2),
+            (-0.5, phi3_half),
+        ]);
+        let a54 = OpFn::combine(&[(0.25, phi2_half), (-1.0, a52)]);
+        let b4 = OpFn::combine(&[(-1.0, phi2), (4.0, phi3)]);
+        let b5 = OpFn::combine(&[(4.0, phi2), (-8.0, phi3)]);
+        Self {
+            phi1_half,
+            phi2_half,
+            phi1,
+            phi2,
+            a52,
+            a54,
+            b4,
+            b5,
+            phi1_quarter: OpFn::phi(1, 0.25 * h, &quarter),
+            phi2_quarter: OpFn::phi(2, 0.25 * h, &quarter),
+            gamma: OpFn::combine(&[(1.0, phi2), (-2.0, phi3)]),
+        }
+    }
+}
+
+/// The low-rank factors of the step, copied from the system.
+struct Factors {
+    offset: usize,
+    len: usize,
+    rank: usize,
+    p: Vec<f64>,
+    q: Vec<f64>,
+    qp: Matrix3<f64>,
+}
+
+impl Factors {
+    fn new(n: usize) -> Self {
+        Self {
+            offset: 0,
+            len: 0,
+            rank: 0,
+            p: vec![0.0; MAX_RANK * n],
+            q: vec![0.0; MAX_RANK * n],
+            qp: Matrix3::zeros(),
+        }
+    }
+
+    fn load(&mut self, w: Option<LowRankW<'_>>) {
+        self.rank = 0;
+        self.qp = Matrix3::zeros();
+        let Some(w) = w else {
+            return;
+        };
+        assert!(
+            w.rank <= MAX_RANK,
+            "low-rank W of rank {} > {MAX_RANK}",
+            w.rank
+        );
+        let (len, rank) = (w.len, w.rank);
+        self.offset = w.offset;
+        self.len = len;
+        self.rank = rank;
+        self.p[..rank * len].copy_from_slice(&w.p[..rank * len]);
+        self.q[..rank * len].copy_from_slice(&w.q[..rank * len]);
+        for i in 0..rank {
+            for j in 0..rank {
+                let (qi, pj) = (
+                    &self.q[i * len..(i + 1) * len],
+                    &self.p[j * len..(j + 1) * len],
+                );
+                self.qp[(i, j)] = qi.iter().zip(pj).map(|(a, b)| a * b).sum();
+            }
+        }
+    }
+
+    /// `Q x` on the block (zero beyond the rank).
+    fn q_times(&self, x: &[f64]) -> [f64; MAX_RANK] {
+        let mut out = [0.0; MAX_RANK];
+        let xb = &x[self.offset..self.offset + self.len];
+        for (k, o) in out.iter_mut().enumerate().take(self.rank) {
+            let qk = &self.q[k * self.len..(k + 1) * self.len];
+            *o = qk.iter().zip(xb).map(|(a, b)| a * b).sum();
+        }
+        out
+    }
+
+    /// `out += w * g(c h L) x`.
+    fn add_apply(&self, g: &OpFn, w: f64, x: &[f64], out: &mut [f64]) {
+        for (o, xi) in out.iter_mut().zip(x) {
+            *o += w * g.g0 * xi;
+        }
+        if self.rank == 0 {
+            return;
+        }
+        let qx = self.q_times(x);
+        let mut z = [0.0; MAX_RANK];
+        for (i, zi) in z.iter_mut().enumerate().take(self.rank) {
+            *zi = w * (0..self.rank).map(|j| g.c[(i, j)] * qx[j]).sum::<f64>();
+        }
+        let ob = &mut out[self.offset..self.offset + self.len];
+        for (k, zk) in z.iter().enumerate().take(self.rank) {
+            let pk = &self.p[k * self.len..(k + 1) * self.len];
+            for (o, p) in ob.iter_mut().zip(pk) {
+                *o += zk * p;
+            }
+        }
+    }
+
+    /// `out = L x` (zero outside the block).
+    fn apply_l(&self, x: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        if self.rank == 0 {
+            return;
+        }
+        let qx = self.q_times(x);
+        let ob = &mut out[self.offset..self.offset + self.len];
+        for (k, qk) in qx.iter().enumerate().take(self.rank) {
+            let pk = &self.p[k * self.len..(k + 1) * self.len];
+            for (o, p) in ob.iter_mut().zip(pk) {
+                *o += qk * p;
+            }
+        }
+    }
+}
+
+/// Stage storage of one step.
+struct Stages {
+    /// `D_2 .. D_6` at indices 2 to 6 (0 and 1 unused).
+    d: [Vec<f64>; 7],
+    /// The stage increments `U_i - y_n` (index 2 to 6) and the step's at index 1.
+    delta: [Vec<f64>; 7],
+    /// `L (U_i - y_n)`.
+    lu: Vec<f64>,
+    /// `D_2 + D_3`, then the combination of the error estimate.
+    sum: Vec<f64>,
+    err: Vec<f64>,
+}
+
+/// `D_i = f(U_i) - L (U_i - y_n) - f_n` at stage `i` (node `c`) from its increment.
+#[allow(clippy::too_many_arguments)]
+fn stage<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t: f64,
+    w: &mut Work,
+    st: &mut Stages,
+    fac: &Factors,
+    i: usize,
+    stats: &mut SolverStats,
+) {
+    let delta = &st.delta[i];
+    for ((u, y), dl) in w.y_stage.iter_mut().zip(&w.y).zip(delta) {
+        *u = y + dl;
+    }
+    system.rhs(t, &w.y_stage, &mut st.d[i]);
+    stats.rhs_evaluations += 1;
+    fac.apply_l(delta, &mut st.lu);
+    for ((d, lu), f) in st.d[i].iter_mut().zip(&st.lu).zip(&w.k[0]) {
+        *d -= lu + f;
+    }
+}
+
+/// One attempted step from `(t, w.y)` with `w.k[0] = f(t, y)`: the new state into
+/// `w.y_new`; returns the scaled RMS error (NaN if not finite).
+#[allow(clippy::too_many_arguments)]
+fn attempt<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t: f64,
+    h: f64,
+    w: &mut Work,
+    st: &mut Stages,
+    fac: &Factors,
+    options: &SolverOptions,
+    stats: &mut SolverStats,
+) -> f64 {
+    let n = w.n;
+    let co = Coefficients::new(h, &fac.qp);
+    let f_n = &w.k[0];
+    // U_2 (its increment is also the first term of U_3 and U_5).
+    st.delta[2].fill(0.0);
+    fac.add_apply(&co.phi1_half, 0.5 * h, f_n, &mut st.delta[2]);
+    stage(system, t + 0.5 * h, w, st, fac, 2, stats);
+    // U_3.
+    let (head, tail) = st.delta.split_at_mut(3);
+    tail[0].copy_from_slice(&head[2]);
+    fac.add_apply(&co.phi2_half, h, &st.d[2], &mut st.delta[3]);
+    stage(system, t + 0.5 * h, w, st, fac, 3, stats);
+    // U_4.
+    for r in 0..n {
+        st.sum[r] = st.d[2][r] + st.d[3][r];
+    }
+    st.delta[4].fill(0.0);
+    fac.add_apply(&co.phi1, h, &w.k[0], &mut st.delta[4]);
+    fac.add_apply(&co.phi2, h, &st.sum, &mut st.delta[4]);
+    stage(system, t + h, w, st, fac, 4, stats);
+    // U_5.
+    let (head, tail) = st.delta.split_at_mut(5);
+    tail[0].copy_from_slice(&head[2]);
+    fac.add_apply(&co.a52, h, &st.sum, &mut st.delta[5]);
+    fac.add_apply(&co.a54, h, &st.d[4], &mut st.delta[5]);
+    stage(system, t + 0.5 * h, w, st, fac, 5, stats);
+    // The new state and the error estimate.
+    let step = &mut st.delta[1];
+    step.fill(0.0);
+    fac.add_apply(&co.phi1, h, &w.k[0], step);
+    fac.add_apply(&co.b4, h, &st.d[4], step);
+    fac.add_apply(&co.b5, h, &st.d[5], step);
+    for ((y_new, y), dy) in w.y_new.iter_mut().zip(&w.y).zip(step.iter()) {
+        *y_new = y + dy;
+    }
+    // U_6 at c = 1/4, for the error estimate only.
+    st.delta[6].fill(0.0);
+    fac.add_apply(&co.phi1_quarter, 0.25 * h, &w.k[0], &mut st.delta[6]);
+    fac.add_apply(&co.phi2_quarter, 0.0625 * h, &st.sum, &mut st.delta[6]);
+    stage(system, t + 0.25 * h, w, st, fac, 6, stats);
+    st.err.fill(0.0);
+    for r in 0..n {
+        st.sum[r] = -2.0 / 3.0 * st.d[4][r] + 4.0 * st.d[5][r] - 16.0 / 3.0 * st.d[6][r];
+    }
+    fac.add_apply(&co.gamma, h, &st.sum, &mut st.err);
+    for r in 0..n {
+        st.sum[r] = 2.0 * st.d[5][r] - st.d[2][r] - st.d[3][r];
+    }
+    fac.add_apply(&co.phi2, h, &st.sum, &mut st.err);
+    let mut sum = 0.0;
+    for r in 0..n {
+        let scale = options.atol + options.rtol * w.y[r].abs().max(w.y_new[r].abs());
+        let q = if scale > 0.0 {
+            st.err[r] / scale
+        } else {
+            st.err[r] / f64::MIN_POSITIVE
+        };
+        sum += q * q;
+    }
+    if !all_finite(&w.y_new) {
+        return f64::NAN;
+    }
+    (sum / n.max(1) as f64).sqrt()
+}
+
+/// The exponential Runge-Kutta counterpart of [`super::integrate`] (arguments already
+/// validated).
+pub(super) fn integrate<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    options: &SolverOptions,
+) -> Result<Solution, SolverError> {
+    let n = system.dimension();
+    let n_events = system.event_count();
+    let mut st = Stages {
+        d: std::array::from_fn(|_| vec![0.0; n]),
+        delta: std::array::from_fn(|_| vec![0.0; n]),
+        lu: vec![0.0; n],
+        sum: vec![0.0; n],
+        err: vec![0.0; n],
+    };
+    let mut fac = Factors::new(n);
+    let mut w = Work::new(n, n_events);
+    w.y.copy_from_slice(y0);
+    let mut t = t0;
+    let mut stats = SolverStats::default();
+    let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
+
+    let span = t_end - t0;
+    let mut h = match options.initial_step_s {
+        Some(h) if h > 0.0 => h,
+        _ => {
+            system.rhs(t, &w.y, &mut w.k[0]);
+            stats.rhs_evaluations += 1;
+            initial_step(system, t, options, &mut w, &mut stats)
+        }
+    }
+    .min(options.max_step_s)
+    .min(span);
+    system.rhs(t, &w.y, &mut w.k[0]);
+    stats.rhs_evaluations += 1;
+    if !all_finite(&w.k[0]) {
+        return Err(SolverError::NonFinite { t, y: w.y.clone() });
+    }
+    if n_events > 0 {
+        system.events(t, &w.y, &mut w.g_old);
+    }
+    let mut attempts = 0usize;
+    let mut last_rejected = false;
+    let mut prepared = false;
+    // 1 / (embedded order + 1).
+    let exponent = 0.25;
+
+    loop {
+        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
+        if !prepared {
+            let own = system.prepare_w(t, &w.y);
+            fac.load(if own { system.low_rank_w() } else { None });
+            prepared = true;
+        }
+        let error = attempt(system, t, h, &mut w, &mut st, &fac, options, &mut stats);
+        if !error.is_finite() {
+            stats.rejected_steps += 1;
+            h *= 0.1;
+            last_rejected = true;
+            if h < 16.0 * f64::EPSILON * t.abs().max(span) {
+                return Err(SolverError::NonFinite { t, y: w.y.clone() });
+            }
+            continue;
+        }
+        if error > 1.0 {
+            stats.rejected_steps += 1;
+            h *= (0.9 * error.powf(-exponent)).clamp(0.2, 1.0);
+            last_rejected = true;
+            continue;
+        }
+
+        stats.accepted_steps += 1;
+        let t_new = if last_step { t_end } else { t + h };
+        system.rhs(t_new, &w.y_new, &mut w.k[6]);
+        stats.rhs_evaluations += 1;
+        let step = Accepted {
+            t,
+            h,
+            t_new,
+            last: last_step,
+        };
+        if let Some(solution) = trace.accept(system, &mut w, step, &mut stats) {
+            return Ok(solution);
+        }
+        t = t_new;
+        if !all_finite(&w.k[0]) {
+            return Err(SolverError::NonFinite { t, y: w.y.clone() });
+        }
+        prepared = false;
+        let mut factor = (0.9 * error.max(1e-10).powf(-exponent)).clamp(0.2, 5.0);
+        if last_rejected {
+            factor = factor.min(1.0);
+        }
+        last_rejected = false;
+        h = (h * factor).min(options.max_step_s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Scalar `phi_k(z)` by its recurrence from `e^z` (accurate for `|z| >= 1`).
+    fn phi_scalar(k: usize, z: f64) -> f64 {
+        let mut p = z.exp();
+        for j in 1..=k {
+            p = (p - INV_FACTORIAL[j - 1]) / z;
+        }
+        p
+    }
+
+    #[test]
+    fn phi_functions_of_a_diagonal_matrix_match_the_scalar_closed_forms_to_1e_12() {
+        // Eigenvalues as in a sticking contact (two large negative rates, one small) and a
+        // step from 1 to 30 us.
+        for h in [1e-6, 1e-5, 3e-5] {
+            let lam = [-1.77e6, -1.74e6, -2.4e3];
+            let z = Matrix3::from_diagonal(&nalgebra::Vector3::from_iterator(
+                lam.iter().map(|l| l * h),
+            ));
+            let (p, _) = Phi::of(&z);
+            for k in 0..5 {
+                for (i, l) in lam.iter().enumerate() {
+                    let zi = l * h;
+                    let exact = if zi.abs() >= 1.0 {
+                        phi_scalar(k, zi)
+                    } else {
+                        // Taylor series for small arguments.
+                        (0..30)
+                            .map(|m| zi.powi(m) * inv_factorial(m as usize + k))
+                            .sum()
+                    };
+                    let got = p.phi[k][(i, i)];
+                    assert!(
+                        (got - exact).abs() <= 1e-12 * exact.abs().max(1e-3),
+                        "phi_{k}({zi}) = {got}, exact {exact}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn phi_functions_of_a_non_normal_matrix_satisfy_the_recurrence_to_1e_12() {
+        // phi_k(Z) = 1/k! I + Z phi_{k+1}(Z) for a non-symmetric Z (a friction Jacobian's
+        // coupling of normal and tangential directions).
+        let z = Matrix3::new(-17.0, 0.4, 3.0, 0.2, -16.5, -1.0, 0.0, 0.3, -0.05);
+        let (p, s) = Phi::of(&z);
+        assert!(s >= 5, "doublings {s}");
+        for (k, inv) in INV_FACTORIAL.iter().enumerate().take(4) {
+            let r = p.phi[k] - Matrix3::identity() * *inv - z * p.phi[k + 1];
+            assert!(
+                r.amax() < 1e-12,
+                "phi_{k} recurrence residual {:e}",
+                r.amax()
+            );
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! The impact's default integrator, the exponential Runge-Kutta method `exp_rk4` at its
+//! default tolerances, against Dormand-Prince at rtol 1e-11 (an independent method, converged
+//! far below the criterion): the launch must agree within the convergence criterion of
+//! 04-impact.md (ball speed 0.01 km/h, spin 1 rpm) on the four deliveries of the convergence
+//! test, for the free head and for the rigid club on its loaded grip; and its work is at
+//! most half of Dormand-Prince's at that method's own converged tolerance (rtol 1e-6).
+
+use golfsim::ball::BallParams;
+use golfsim::club::{ClubParams, HeadParams};
+use golfsim::flight::Launch;
+use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
+use golfsim::impact::{
+    Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
+};
+use golfsim::ode::Method;
+
+fn deliveries() -> Vec<(&'static str, Delivery)> {
+    vec![
+        ("centre", Delivery::default()),
+        (
+            "toe -20 mm",
+            Delivery {
+                impact_heel_toe_mm: -20.0,
+                ..Delivery::default()
+            },
+        ),
+        (
+            "high +10 mm",
+            Delivery {
+                impact_vertical_mm: 10.0,
+                ..Delivery::default()
+            },
+        ),
+        (
+            "oblique",
+            Delivery {
+                club_speed_mps: 48.0,
+                attack_angle_deg: 2.0,
+                club_path_deg: -3.0,
+                face_angle_deg: 2.0,
+                dynamic_loft_deg: 11.0,
+                dynamic_lie_deg: 60.0,
+                closure_rate_rpm: 300.0,
+                loft_rate_rpm: 100.0,
+                lie_rate_rpm: 50.0,
+                impact_heel_toe_mm: 8.0,
+                impact_vertical_mm: 4.0,
+            },
+        ),
+    ]
+}
+
+fn dp45(rtol: f64, atol: f64) -> ImpactSolverParams {
+    ImpactSolverParams {
+        method: Method::DormandPrince45,
+        rtol,
+        atol,
+        ..ImpactSolverParams::default()
+    }
+}
+
+/// Launch and evaluations of one impact: the free head, or the rigid club.
+fn run(rigid_club: bool, solver: &ImpactSolverParams, d: &Delivery) -> (Launch, usize) {
+    if rigid_club {
+        let mut impact = ImpactParams::default();
+        impact.full_club.shaft = FullClubShaft::Rigid;
+        let club = FullClubImpact::new(
+            &ClubParams::default(),
+            &BallParams::default(),
+            &impact,
+            9.81,
+        )
+        .unwrap()
+        .with_solver(solver.clone());
+        let o = club
+            .simulate(d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap();
+        (
+            o.attached.outcome.launch,
+            o.attached.outcome.stats.rhs_evaluations,
+        )
+    } else {
+        let m = FreeBodyImpact::new(
+            &HeadParams::default(),
+            &BallParams::default(),
+            &ImpactParams::default(),
+            9.81,
+        )
+        .unwrap()
+        .with_solver(solver.clone());
+        let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
+        (o.launch, o.stats.rhs_evaluations)
+    }
+}
+
+fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
+    let speed_kmh = 3.6 * (a.ball_speed_mps - b.ball_speed_mps).abs();
+    let spin_rpm = (a.backspin_rpm - b.backspin_rpm)
+        .abs()
+        .max((a.sidespin_rpm - b.sidespin_rpm).abs())
+        .max((a.rifle_spin_rpm - b.rifle_spin_rpm).abs());
+    (speed_kmh, spin_rpm)
+}
+
+fn check(rigid_club: bool) {
+    let defaults = ImpactSolverParams::default();
+    assert_eq!(defaults.method, Method::ExpRk4);
+    for (name, d) in deliveries() {
+        let (reference, _) = run(rigid_club, &dp45(1e-11, 1e-13), &d);
+        let (a, evals) = run(rigid_club, &defaults, &d);
+        let (_, dp45_evals) = run(rigid_club, &dp45(1e-6, 1e-8), &d);
+        let (dv, ds) = differences(&a, &reference);
+        eprintln!(
+            "{} {name}: exp_rk4 {evals} evaluations (dormand_prince45 at 1e-6: {dp45_evals}), \
+             error {dv:.2e} km/h, {ds:.2e} rpm",
+            if rigid_club {
+                "rigid club"
+            } else {
+                "free head"
+            }
+        );
+        assert!(
+            dv < 0.01,
+            "{name}: ball speed off by {dv} km/h (limit 0.01)"
+        );
+        assert!(ds < 1.0, "{name}: spin off by {ds} rpm (limit 1)");
+        assert!(
+            2 * evals <= dp45_evals,
+            "{name}: {evals} evaluations, not half of Dormand-Prince's {dp45_evals}"
+        );
+    }
+}
+
+#[test]
+fn free_head_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_1_rpm() {
+    check(false);
+}
+
+#[test]
+fn rigid_club_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_1_rpm() {
+    check(true);
+}
