@@ -83,8 +83,8 @@ pub struct HoselSample {
 pub struct AttachedImpactOutcome {
     /// Launch, contact and head outputs (histories if recorded).
     pub outcome: ImpactOutcome,
-    /// The hosel reaction at every accepted step (recorded with the history; empty without
-    /// a hosel).
+    /// The hosel reaction at every history sample (every [`HISTORY_SPACING_S`] and at
+    /// separation; recorded with the history; empty without a hosel).
     pub hosel_history: Vec<HoselSample>,
 }
 

@@ -404,7 +404,8 @@ pub enum ImpactRecording {
     /// Outcomes only (the fast path).
     #[default]
     OutcomesOnly,
-    /// Also the force and spin histories at every accepted step.
+    /// Also the force and spin histories, sampled every 1 us on the continuous solution
+    /// (`attached::HISTORY_SPACING_S`) and at separation.
     History,
 }
 
