@@ -1,8 +1,12 @@
 //! Profiling driver for the free-body impact: `impact_profile [N] [RTOL] [ATOL]` runs N default
 //! impacts (default 100, the default solver tolerances) and prints the time per impact, the
-//! integrator's work and the launch; with `HIST=1` also every accepted step (time, step, normal
-//! force, the slip speed recovered from the friction law). Instruction counts that hold under
-//! load (`METHOD=ros34pw2` picks another method, `CLUB=rigid` the rigid full club, `CLUB=ritz [COUNTS=uABCD]` the flexible one): `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
+//! integrator's work and the launch; with `HIST=1` also the history (every 1 us: time,
+//! spacing, normal force, the slip speed recovered from the friction law). `METHOD=exprk4|
+//! dormand_prince45|sdirk4|ros34pw2` picks the method, `CLUB=rigid|chain` the rigid or the
+//! segment-chain full club, `CLUB=ritz [COUNTS=uABCD]` the flexible one (`FLEX_METHOD`,
+//! `FLEX_RTOL`, `FLEX_ATOL` its integration), `MU` and `VTR` override the friction
+//! coefficient and transition velocity (studies only). Instruction counts that hold under
+//! load: `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
