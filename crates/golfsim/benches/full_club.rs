@@ -3,7 +3,7 @@
 //! Legendre), the swing's u0333, the reference u0111 and a rigid shaft (the engine's cost
 //! without elastic coordinates). The flexible shafts at their default integration (the
 //! Rosenbrock-W ROS34PW2 with the shaft's elastic damping in `W`, rtol = atol = 1e-5), the
-//! rigid shaft at its default (the exponential method `exp_rk4`, rtol 2e-4, atol 1e-6) and,
+//! rigid shaft at its default (the exponential method `exp_rk4`, rtol 5e-5, atol 1e-6) and,
 //! for comparison, with Dormand-Prince and SDIRK4 at Dormand-Prince's converged tolerance
 //! (rtol 1e-6, atol 1e-8; Dormand-Prince was the default of the flexible shafts until
 //! 2026-12-15 and of the rigid models until the exponential method).

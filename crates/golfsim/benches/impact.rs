@@ -1,5 +1,5 @@
 //! Free-body impact benchmarks: one converged impact at the defaults (the exponential method
-//! `exp_rk4`, rtol 2e-4, atol 1e-6; target at most 200 us median), the same with
+//! `exp_rk4`, rtol 5e-5, atol 1e-6; target at most 200 us median), the same with
 //! Dormand-Prince at its converged tolerance (rtol 1e-6, atol 1e-8, the previous default) and
 //! with the Rosenbrock-W method, the cost of one multibody evaluation of the impact model in
 //! contact (where the time goes), and batch throughput on all cores.
@@ -28,7 +28,7 @@ fn one_impact(c: &mut Criterion) {
     let d = Delivery::default();
     let mut group = c.benchmark_group("impact");
     group.sample_size(20);
-    group.bench_function("one_free_body_impact_default_exp_rk4_rtol_2e-4", |b| {
+    group.bench_function("one_free_body_impact_default_exp_rk4_rtol_5e-5", |b| {
         b.iter(|| {
             m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
                 .unwrap()

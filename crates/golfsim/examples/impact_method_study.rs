@@ -4,7 +4,8 @@
 //! prints the evaluations, the time per impact (N repeats, default 20), the largest error
 //! against Dormand-Prince at rtol 1e-11 (ball speed km/h, spin rpm), and the largest change
 //! when both tolerances are halved (the criterion of 04-impact.md: < 0.01 km/h, < 1 rpm).
-//! `CLUB=rigid` runs the rigid full club instead.
+//! `CLUB=rigid` runs the rigid full club instead; `WIDE=count` replaces the four deliveries
+//! by `count` spread over the usable range.
 
 use golfsim::ball::BallParams;
 use golfsim::club::{ClubParams, HeadParams};
@@ -16,6 +17,12 @@ use golfsim::impact::{
 use golfsim::ode::Method;
 
 fn deliveries() -> Vec<(&'static str, Delivery)> {
+    if let Some(count) = std::env::var("WIDE")
+        .ok()
+        .and_then(|s| s.parse::<usize>().ok())
+    {
+        return wide(count);
+    }
     vec![
         ("centre", Delivery::default()),
         (
@@ -49,6 +56,41 @@ fn deliveries() -> Vec<(&'static str, Delivery)> {
             },
         ),
     ]
+}
+
+/// `count` deliveries spread over the usable range (a fixed linear congruential sequence):
+/// club speed 15-70 m/s, attack -8..8 deg, path and face -8..8 deg, dynamic loft 4-35 deg,
+/// lie 50-66 deg, rates -600..600 rpm, impact location -30..30 mm heel-toe and -15..15 mm
+/// vertical (`WIDE=count`).
+fn wide(count: usize) -> Vec<(&'static str, Delivery)> {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut u = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut span = move |lo: f64, hi: f64| lo + (hi - lo) * u();
+    (0..count)
+        .map(|_| {
+            (
+                "wide",
+                Delivery {
+                    club_speed_mps: span(15.0, 70.0),
+                    attack_angle_deg: span(-8.0, 8.0),
+                    club_path_deg: span(-8.0, 8.0),
+                    face_angle_deg: span(-8.0, 8.0),
+                    dynamic_loft_deg: span(4.0, 35.0),
+                    dynamic_lie_deg: span(50.0, 66.0),
+                    closure_rate_rpm: span(-600.0, 600.0),
+                    loft_rate_rpm: span(-600.0, 600.0),
+                    lie_rate_rpm: span(-600.0, 600.0),
+                    impact_heel_toe_mm: span(-30.0, 30.0),
+                    impact_vertical_mm: span(-15.0, 15.0),
+                },
+            )
+        })
+        .collect()
 }
 
 /// Launch, right-hand-side evaluations and seconds per impact.
@@ -148,6 +190,7 @@ fn main() {
     );
     for (method, rtol, atol) in cases {
         let (mut ev, mut us, mut err, mut half) = (0usize, 0.0, (0.0f64, 0.0f64), (0.0f64, 0.0f64));
+        let us_total = deliveries().len() as f64;
         for ((name, d), r) in deliveries().iter().zip(&reference) {
             let (a, e, dt) = run(&with(method, rtol, atol), d, repeats);
             let (b, _, _) = run(&with(method, 0.5 * rtol, 0.5 * atol), d, 1);
@@ -157,7 +200,7 @@ fn main() {
                 println!("  {name}: {e} evaluations, error {ev:.2e} km/h {es:.2e} rpm, halving {hv:.2e} km/h {hs:.2e} rpm");
             }
             ev = ev.max(e);
-            us += dt * 1e6 / 4.0;
+            us += dt * 1e6 / us_total;
             let (dv, ds) = differences(&a, r);
             err = (err.0.max(dv), err.1.max(ds));
             let (dv, ds) = differences(&a, &b);

@@ -3,7 +3,9 @@
 //! far below the criterion): the launch must agree within the convergence criterion of
 //! 04-impact.md (ball speed 0.01 km/h, spin 1 rpm) on the four deliveries of the convergence
 //! test, for the free head and for the rigid club on its loaded grip; and its work is at
-//! most half of Dormand-Prince's at that method's own converged tolerance (rtol 1e-6).
+//! most half of Dormand-Prince's at that method's own converged tolerance (rtol 1e-6). And
+//! the convergence criterion (halving both tolerances) on deliveries spread over the usable
+//! range, not only the four.
 
 use golfsim::ball::BallParams;
 use golfsim::club::{ClubParams, HeadParams};
@@ -139,4 +141,62 @@ fn free_head_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_
 #[test]
 fn rigid_club_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_1_rpm() {
     check(true);
+}
+
+/// `count` deliveries spread over the usable range by a fixed linear congruential sequence
+/// (the same as `examples/impact_method_study.rs` with `WIDE`): club speed 15-70 m/s, attack,
+/// path and face -8..8 deg, dynamic loft 4-35 deg, lie 50-66 deg, rates -600..600 rpm,
+/// impact location -30..30 mm heel-toe and -15..15 mm vertical.
+fn spread(count: usize) -> Vec<Delivery> {
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut u = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut span = move |lo: f64, hi: f64| lo + (hi - lo) * u();
+    (0..count)
+        .map(|_| Delivery {
+            club_speed_mps: span(15.0, 70.0),
+            attack_angle_deg: span(-8.0, 8.0),
+            club_path_deg: span(-8.0, 8.0),
+            face_angle_deg: span(-8.0, 8.0),
+            dynamic_loft_deg: span(4.0, 35.0),
+            dynamic_lie_deg: span(50.0, 66.0),
+            closure_rate_rpm: span(-600.0, 600.0),
+            loft_rate_rpm: span(-600.0, 600.0),
+            lie_rate_rpm: span(-600.0, 600.0),
+            impact_heel_toe_mm: span(-30.0, 30.0),
+            impact_vertical_mm: span(-15.0, 15.0),
+        })
+        .collect()
+}
+
+#[test]
+fn halving_the_default_tolerances_moves_launch_under_0_01_kmh_and_1_rpm_over_30_spread_deliveries()
+{
+    // 04-impact.md's convergence criterion beyond the four deliveries of
+    // tests/impact_freebody.rs. Measured on the first 60 of this sequence: at most
+    // 2.7e-3 km/h and 0.10 rpm at the default rtol 5e-5 (at 2e-4, considered first, one
+    // delivery moved 1.06e-2 km/h).
+    let defaults = ImpactSolverParams::default();
+    let half = ImpactSolverParams {
+        rtol: 0.5 * defaults.rtol,
+        atol: 0.5 * defaults.atol,
+        ..defaults.clone()
+    };
+    let (mut worst_v, mut worst_s) = (0.0f64, 0.0f64);
+    for (k, d) in spread(30).iter().enumerate() {
+        let (a, _) = run(false, &defaults, d);
+        let (b, _) = run(false, &half, d);
+        let (dv, ds) = differences(&a, &b);
+        worst_v = worst_v.max(dv);
+        worst_s = worst_s.max(ds);
+        assert!(
+            dv < 0.01 && ds < 1.0,
+            "delivery {k} ({d:?}): halving moves {dv:e} km/h, {ds:e} rpm (0.01, 1)"
+        );
+    }
+    eprintln!("30 spread deliveries: halving moves at most {worst_v:.2e} km/h, {worst_s:.2e} rpm");
 }

@@ -51,9 +51,10 @@ use crate::ode::{self, Method, SolverStats};
 #[serde(default, deny_unknown_fields)]
 pub struct ImpactSolverParams {
     /// Relative tolerance. Default 5e-5 (with the default `exp_rk4`): halving both
-    /// tolerances moves ball speed by at most 2.0e-3 km/h and spin by at most 0.11 rpm on
-    /// the convergence test's deliveries, free head and rigid club (the criterion of
-    /// 04-impact.md is 0.01 km/h and 1 rpm; tests/impact_freebody.rs, docs/impact.md).
+    /// tolerances moves ball speed by at most 9.8e-4 km/h and spin by at most 0.024 rpm on
+    /// the convergence test's four deliveries, and by at most 2.5e-3 km/h and 0.098 rpm on
+    /// 30 spread over the usable range (the criterion of 04-impact.md is 0.01 km/h and 1 rpm;
+    /// tests/impact_freebody.rs, tests/impact_exprk.rs, docs/impact.md).
     pub rtol: f64,
     /// Absolute tolerance (state units: m, rad, m/s, rad/s, J, N s). Default 1e-6.
     pub atol: f64,
@@ -69,7 +70,7 @@ pub struct ImpactSolverParams {
     /// club): `exp_rk4`, `dormand_prince45`, `sdirk4` or `ros34pw2`. Default `exp_rk4`, the
     /// exponential Runge-Kutta method of stiff order 4 that integrates the contact's
     /// velocity-dependent force (the sticking friction: rates near 1.7e6 1/s) exactly and
-    /// the rest explicitly: 2.4 times fewer instructions per free-body impact than
+    /// the rest explicitly: 1.65 times fewer instructions per free-body impact than
     /// Dormand-Prince at its converged tolerance (1e-6), which the friction holds at its
     /// stability limit (steps of about 2 us while the cover rolls on the face). Measured
     /// comparison in docs/impact.md and docs/integrators.md.
@@ -93,7 +94,7 @@ pub struct ImpactSolverParams {
 impl Default for ImpactSolverParams {
     fn default() -> Self {
         Self {
-            rtol: 2e-4,
+            rtol: 5e-5,
             atol: 1e-6,
             max_contact_time_s: 0.003,
             projection: false,
