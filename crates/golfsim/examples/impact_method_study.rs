@@ -16,81 +16,21 @@ use golfsim::impact::{
 };
 use golfsim::ode::Method;
 
+#[path = "../tests/common/deliveries.rs"]
+mod deliveries;
+
+/// The four deliveries of the convergence test, or `WIDE=count` spread ones.
 fn deliveries() -> Vec<(&'static str, Delivery)> {
-    if let Some(count) = std::env::var("WIDE")
+    match std::env::var("WIDE")
         .ok()
         .and_then(|s| s.parse::<usize>().ok())
     {
-        return wide(count);
+        Some(count) => deliveries::spread(count)
+            .into_iter()
+            .map(|d| ("wide", d))
+            .collect(),
+        None => deliveries::convergence_set(),
     }
-    vec![
-        ("centre", Delivery::default()),
-        (
-            "toe -20 mm",
-            Delivery {
-                impact_heel_toe_mm: -20.0,
-                ..Delivery::default()
-            },
-        ),
-        (
-            "high +10 mm",
-            Delivery {
-                impact_vertical_mm: 10.0,
-                ..Delivery::default()
-            },
-        ),
-        (
-            "oblique",
-            Delivery {
-                club_speed_mps: 48.0,
-                attack_angle_deg: 2.0,
-                club_path_deg: -3.0,
-                face_angle_deg: 2.0,
-                dynamic_loft_deg: 11.0,
-                dynamic_lie_deg: 60.0,
-                closure_rate_rpm: 300.0,
-                loft_rate_rpm: 100.0,
-                lie_rate_rpm: 50.0,
-                impact_heel_toe_mm: 8.0,
-                impact_vertical_mm: 4.0,
-            },
-        ),
-    ]
-}
-
-/// `count` deliveries spread over the usable range (a fixed linear congruential sequence):
-/// club speed 15-70 m/s, attack -8..8 deg, path and face -8..8 deg, dynamic loft 4-35 deg,
-/// lie 50-66 deg, rates -600..600 rpm, impact location -30..30 mm heel-toe and -15..15 mm
-/// vertical (`WIDE=count`).
-fn wide(count: usize) -> Vec<(&'static str, Delivery)> {
-    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut u = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut span = move |lo: f64, hi: f64| lo + (hi - lo) * u();
-    (0..count)
-        .map(|_| {
-            (
-                "wide",
-                Delivery {
-                    club_speed_mps: span(15.0, 70.0),
-                    attack_angle_deg: span(-8.0, 8.0),
-                    club_path_deg: span(-8.0, 8.0),
-                    face_angle_deg: span(-8.0, 8.0),
-                    dynamic_loft_deg: span(4.0, 35.0),
-                    dynamic_lie_deg: span(50.0, 66.0),
-                    closure_rate_rpm: span(-600.0, 600.0),
-                    loft_rate_rpm: span(-600.0, 600.0),
-                    lie_rate_rpm: span(-600.0, 600.0),
-                    impact_heel_toe_mm: span(-30.0, 30.0),
-                    impact_vertical_mm: span(-15.0, 15.0),
-                },
-            )
-        })
-        .collect()
 }
 
 /// Launch, right-hand-side evaluations and seconds per impact.

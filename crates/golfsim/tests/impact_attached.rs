@@ -22,6 +22,10 @@ use golfsim::multibody::{
 use golfsim::shaft::RitzCounts;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 
+#[path = "common/deliveries.rs"]
+mod deliveries;
+use deliveries::oblique;
+
 /// Tight tolerances, Dormand-Prince for rigid and flexible hosts alike.
 fn tight() -> ImpactSolverParams {
     ImpactSolverParams {
@@ -31,22 +35,6 @@ fn tight() -> ImpactSolverParams {
         flexible_rtol: 1e-10,
         flexible_atol: 1e-12,
         ..ImpactSolverParams::default()
-    }
-}
-
-fn oblique() -> Delivery {
-    Delivery {
-        club_speed_mps: 48.0,
-        attack_angle_deg: 2.0,
-        club_path_deg: -3.0,
-        face_angle_deg: 2.0,
-        dynamic_loft_deg: 11.0,
-        dynamic_lie_deg: 60.0,
-        closure_rate_rpm: 300.0,
-        loft_rate_rpm: 100.0,
-        lie_rate_rpm: 50.0,
-        impact_heel_toe_mm: 8.0,
-        impact_vertical_mm: 4.0,
     }
 }
 

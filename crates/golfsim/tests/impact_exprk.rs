@@ -16,41 +16,9 @@ use golfsim::impact::{
 };
 use golfsim::ode::Method;
 
-fn deliveries() -> Vec<(&'static str, Delivery)> {
-    vec![
-        ("centre", Delivery::default()),
-        (
-            "toe -20 mm",
-            Delivery {
-                impact_heel_toe_mm: -20.0,
-                ..Delivery::default()
-            },
-        ),
-        (
-            "high +10 mm",
-            Delivery {
-                impact_vertical_mm: 10.0,
-                ..Delivery::default()
-            },
-        ),
-        (
-            "oblique",
-            Delivery {
-                club_speed_mps: 48.0,
-                attack_angle_deg: 2.0,
-                club_path_deg: -3.0,
-                face_angle_deg: 2.0,
-                dynamic_loft_deg: 11.0,
-                dynamic_lie_deg: 60.0,
-                closure_rate_rpm: 300.0,
-                loft_rate_rpm: 100.0,
-                lie_rate_rpm: 50.0,
-                impact_heel_toe_mm: 8.0,
-                impact_vertical_mm: 4.0,
-            },
-        ),
-    ]
-}
+#[path = "common/deliveries.rs"]
+mod deliveries;
+use deliveries::{convergence_set, spread};
 
 fn dp45(rtol: f64, atol: f64) -> ImpactSolverParams {
     ImpactSolverParams {
@@ -107,7 +75,7 @@ fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
 fn check(rigid_club: bool) {
     let defaults = ImpactSolverParams::default();
     assert_eq!(defaults.method, Method::ExpRk4);
-    for (name, d) in deliveries() {
+    for (name, d) in convergence_set() {
         let (reference, _) = run(rigid_club, &dp45(1e-11, 1e-13), &d);
         let (a, evals) = run(rigid_club, &defaults, &d);
         let (_, dp45_evals) = run(rigid_club, &dp45(1e-6, 1e-8), &d);
@@ -141,36 +109,6 @@ fn free_head_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_
 #[test]
 fn rigid_club_exp_rk4_launch_matches_dormand_prince_at_1e_11_within_0_01_kmh_and_1_rpm() {
     check(true);
-}
-
-/// `count` deliveries spread over the usable range by a fixed linear congruential sequence
-/// (the same as `examples/impact_method_study.rs` with `WIDE`): club speed 15-70 m/s, attack,
-/// path and face -8..8 deg, dynamic loft 4-35 deg, lie 50-66 deg, rates -600..600 rpm,
-/// impact location -30..30 mm heel-toe and -15..15 mm vertical.
-fn spread(count: usize) -> Vec<Delivery> {
-    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut u = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut span = move |lo: f64, hi: f64| lo + (hi - lo) * u();
-    (0..count)
-        .map(|_| Delivery {
-            club_speed_mps: span(15.0, 70.0),
-            attack_angle_deg: span(-8.0, 8.0),
-            club_path_deg: span(-8.0, 8.0),
-            face_angle_deg: span(-8.0, 8.0),
-            dynamic_loft_deg: span(4.0, 35.0),
-            dynamic_lie_deg: span(50.0, 66.0),
-            closure_rate_rpm: span(-600.0, 600.0),
-            loft_rate_rpm: span(-600.0, 600.0),
-            lie_rate_rpm: span(-600.0, 600.0),
-            impact_heel_toe_mm: span(-30.0, 30.0),
-            impact_vertical_mm: span(-15.0, 15.0),
-        })
-        .collect()
 }
 
 #[test]

@@ -10,6 +10,10 @@ use golfsim::impact::{
 };
 use golfsim::units::radps_to_rpm;
 
+#[path = "common/deliveries.rs"]
+mod deliveries;
+use deliveries::{convergence_set, oblique};
+
 /// A tight solver for the conservation and energy tests.
 fn tight() -> ImpactSolverParams {
     ImpactSolverParams {
@@ -58,23 +62,6 @@ fn head_on(speed_mps: f64, loft_deg: f64) -> Delivery {
         attack_angle_deg: loft_deg,
         dynamic_loft_deg: loft_deg,
         ..Delivery::default()
-    }
-}
-
-/// An oblique strike with every delivery quantity non-zero.
-fn oblique() -> Delivery {
-    Delivery {
-        club_speed_mps: 48.0,
-        attack_angle_deg: 2.0,
-        club_path_deg: -3.0,
-        face_angle_deg: 2.0,
-        dynamic_loft_deg: 11.0,
-        dynamic_lie_deg: 60.0,
-        closure_rate_rpm: 300.0,
-        loft_rate_rpm: 100.0,
-        lie_rate_rpm: 50.0,
-        impact_heel_toe_mm: 8.0,
-        impact_vertical_mm: 4.0,
     }
 }
 
@@ -306,24 +293,7 @@ fn launch_is_converged_halving_the_tolerance_moves_speed_under_0p01_kmh_and_spin
         atol: 0.5 * defaults.atol,
         ..defaults
     });
-    for (name, d) in [
-        ("centre", Delivery::default()),
-        (
-            "toe -20 mm",
-            Delivery {
-                impact_heel_toe_mm: -20.0,
-                ..Delivery::default()
-            },
-        ),
-        (
-            "high +10 mm",
-            Delivery {
-                impact_vertical_mm: 10.0,
-                ..Delivery::default()
-            },
-        ),
-        ("oblique", oblique()),
-    ] {
+    for (name, d) in convergence_set() {
         let a = run(&m, &d).launch;
         let b = run(&half, &d).launch;
         let dv = (a.ball_speed_mps - b.ball_speed_mps).abs() * 3.6;

@@ -14,6 +14,10 @@ use golfsim::impact::{
 use golfsim::shaft::ritz::ShapeBasis;
 use golfsim::shaft::RitzCounts;
 
+#[path = "common/deliveries.rs"]
+mod deliveries;
+use deliveries::oblique;
+
 fn model(shaft: ShaftModel, solver: ImpactSolverParams) -> FullClubImpact {
     let club = ClubParams::default();
     let head = Clubhead::new(&club.head, "club.head").unwrap();
@@ -39,22 +43,6 @@ fn run(m: &FullClubImpact, d: &Delivery) -> (FullClubOutcome, f64) {
         .simulate(d, "delivery", ImpactRecording::OutcomesOnly)
         .unwrap();
     (o, t.elapsed().as_secs_f64())
-}
-
-fn oblique() -> Delivery {
-    Delivery {
-        club_speed_mps: 48.0,
-        attack_angle_deg: 2.0,
-        club_path_deg: -3.0,
-        face_angle_deg: 2.0,
-        dynamic_loft_deg: 11.0,
-        dynamic_lie_deg: 60.0,
-        closure_rate_rpm: 300.0,
-        loft_rate_rpm: 100.0,
-        lie_rate_rpm: 50.0,
-        impact_heel_toe_mm: 8.0,
-        impact_vertical_mm: 4.0,
-    }
 }
 
 fn line(name: &str, o: &FullClubOutcome, secs: f64) {

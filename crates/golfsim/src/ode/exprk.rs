@@ -58,8 +58,8 @@ use nalgebra::Matrix3;
 
 use super::rosenbrock::fill_hermite;
 use super::{
-    all_finite, guard_step, initial_step, Accepted, LowRankW, OdeSystem, Solution, SolverError,
-    SolverOptions, SolverStats, Trace, Work,
+    accept_with_end_slope, all_finite, begin_at_state, error_norm, guard_step, LowRankW, OdeSystem,
+    Solution, SolverError, SolverOptions, SolverStats, StepControl, Trace, Work,
 };
 
 /// The largest rank of the low-rank part.
@@ -404,20 +404,10 @@ fn attempt<S: OdeSystem + ?Sized>(
         st.sum[r] = 2.0 * st.d[5][r] - st.d[2][r] - st.d[3][r];
     }
     fac.add_apply(&co.phi2, h, &st.sum, &mut st.err);
-    let mut sum = 0.0;
-    for r in 0..n {
-        let scale = options.atol + options.rtol * w.y[r].abs().max(w.y_new[r].abs());
-        let q = if scale > 0.0 {
-            st.err[r] / scale
-        } else {
-            st.err[r] / f64::MIN_POSITIVE
-        };
-        sum += q * q;
-    }
     if !all_finite(&w.y_new) {
         return f64::NAN;
     }
-    (sum / n.max(1) as f64).sqrt()
+    error_norm(&st.err, &w.y, &w.y_new, options)
 }
 
 /// The exponential Runge-Kutta counterpart of [`super::integrate`] (arguments already
@@ -446,78 +436,37 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
 
     let span = t_end - t0;
-    let mut h = match options.initial_step_s {
-        Some(h) if h > 0.0 => h,
-        _ => {
-            system.rhs(t, &w.y, &mut w.k[0]);
-            stats.rhs_evaluations += 1;
-            initial_step(system, t, options, &mut w, &mut stats)
-        }
-    }
-    .min(options.max_step_s)
-    .min(span);
-    system.rhs(t, &w.y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
-    if !all_finite(&w.k[0]) {
-        return Err(SolverError::NonFinite { t, y: w.y.clone() });
-    }
-    if n_events > 0 {
-        system.events(t, &w.y, &mut w.g_old);
-    }
-    let mut attempts = 0usize;
-    let mut last_rejected = false;
-    let mut prepared = false;
     // 1 / (embedded order + 1).
-    let exponent = 0.25;
+    let mut c = StepControl {
+        h: begin_at_state(system, t, span, options, &mut w, &mut stats)?,
+        last_rejected: false,
+        exponent: 0.25,
+        growth: 5.0,
+    };
+    let mut attempts = 0usize;
+    let mut prepared = false;
 
     loop {
-        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
+        let last_step = guard_step(&mut attempts, t, &mut c.h, t_end, span, options, &w.y)?;
         if !prepared {
             let own = system.prepare_w(t, &w.y);
             fac.load(if own { system.low_rank_w() } else { None });
             prepared = true;
         }
+        let h = c.h;
         let error = attempt(system, t, h, &mut w, &mut st, &fac, options, &mut stats);
-        if !error.is_finite() {
-            stats.rejected_steps += 1;
-            h *= 0.1;
-            last_rejected = true;
-            if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-                return Err(SolverError::NonFinite { t, y: w.y.clone() });
-            }
+        if !c.judge(error, &mut stats, t, span, &w.y)? {
             continue;
         }
-        if error > 1.0 {
-            stats.rejected_steps += 1;
-            h *= (0.9 * error.powf(-exponent)).clamp(0.2, 1.0);
-            last_rejected = true;
-            continue;
-        }
-
-        stats.accepted_steps += 1;
-        let t_new = if last_step { t_end } else { t + h };
-        system.rhs(t_new, &w.y_new, &mut w.k[6]);
-        stats.rhs_evaluations += 1;
-        let step = Accepted {
-            t,
-            h,
-            t_new,
-            last: last_step,
-        };
-        if let Some(solution) = trace.accept(system, &mut w, step, &mut stats) {
-            return Ok(solution);
-        }
-        t = t_new;
-        if !all_finite(&w.k[0]) {
-            return Err(SolverError::NonFinite { t, y: w.y.clone() });
+        let accepted = accept_with_end_slope(
+            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step,
+        )?;
+        match accepted {
+            Ok(solution) => return Ok(solution),
+            Err(t_new) => t = t_new,
         }
         prepared = false;
-        let mut factor = (0.9 * error.max(1e-10).powf(-exponent)).clamp(0.2, 5.0);
-        if last_rejected {
-            factor = factor.min(1.0);
-        }
-        last_rejected = false;
-        h = (h * factor).min(options.max_step_s);
+        c.accepted(error, options.max_step_s);
     }
 }
 

@@ -463,6 +463,22 @@ impl Work {
     }
 }
 
+/// The scaled RMS norm of an error estimate `err` of the step from `y` to `y_new`: each entry
+/// over `atol + rtol max(|y|, |y_new|)`.
+fn error_norm(err: &[f64], y: &[f64], y_new: &[f64], options: &SolverOptions) -> f64 {
+    let mut sum = 0.0;
+    for ((e, a), b) in err.iter().zip(y).zip(y_new) {
+        let scale = options.atol + options.rtol * a.abs().max(b.abs());
+        let q = if scale > 0.0 {
+            e / scale
+        } else {
+            e / f64::MIN_POSITIVE
+        };
+        sum += q * q;
+    }
+    (sum / err.len().max(1) as f64).sqrt()
+}
+
 fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -682,33 +698,21 @@ pub fn integrate<S: OdeSystem + ?Sized>(
     let mut trace = Trace::new(options.record, Work::fill_dense, 6, t, &w.y);
 
     let span = t_end - t0;
-    let mut h = begin(system, t, span, options, &mut w, &mut stats)?;
+    let mut c = StepControl {
+        h: begin(system, t, span, options, &mut w, &mut stats)?,
+        last_rejected: false,
+        exponent: 0.2,
+        growth: 10.0,
+    };
     let mut attempts = 0usize;
-    let mut last_rejected = false;
 
     loop {
-        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
+        let last_step = guard_step(&mut attempts, t, &mut c.h, t_end, span, options, &w.y)?;
+        let h = c.h;
         let error = step(system, t, h, &mut w, options, &mut stats);
-        if !(error.is_finite()) {
-            // A non-finite trial state: shrink hard, and fail if it persists at tiny steps.
-            stats.rejected_steps += 1;
-            h *= 0.1;
-            last_rejected = true;
-            if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-                return Err(SolverError::NonFinite { t, y: w.y.clone() });
-            }
+        if !c.judge(error, &mut stats, t, span, &w.y)? {
             continue;
         }
-        if error > 1.0 {
-            stats.rejected_steps += 1;
-            let factor = (0.9 * error.powf(-0.2)).clamp(0.2, 1.0);
-            h *= factor;
-            last_rejected = true;
-            continue;
-        }
-
-        // Accepted step.
-        stats.accepted_steps += 1;
         let t_new = if last_step { t_end } else { t + h };
         let step = Accepted {
             t,
@@ -720,12 +724,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             return Ok(solution);
         }
         t = t_new;
-        let mut factor = (0.9 * error.max(1e-10).powf(-0.2)).clamp(0.2, 10.0);
-        if last_rejected {
-            factor = factor.min(1.0);
-        }
-        last_rejected = false;
-        h = (h * factor).min(options.max_step_s);
+        c.accepted(error, options.max_step_s);
     }
 }
 
@@ -821,6 +820,131 @@ fn begin<S: OdeSystem + ?Sized>(
         _ => initial_step(system, t, options, w, stats),
     };
     Ok(h.min(options.max_step_s).min(span))
+}
+
+/// The step-size control shared by the embedded-pair steppers (Dormand-Prince, Rosenbrock-W,
+/// exponential): the step `h`, whether the last attempt was rejected, the error exponent
+/// (1 / (embedded order + 1)) and the largest growth per step.
+struct StepControl {
+    h: f64,
+    last_rejected: bool,
+    exponent: f64,
+    growth: f64,
+}
+
+impl StepControl {
+    /// After an attempt with scaled error `error` (NaN if the trial was not finite): `Ok(true)`
+    /// accepts; otherwise `h` shrinks (by 10 after a non-finite trial, which fails at
+    /// rounding level, else by `0.9 error^-exponent` within `[0.2, 1]`) and the attempt
+    /// counts as rejected.
+    fn judge(
+        &mut self,
+        error: f64,
+        stats: &mut SolverStats,
+        t: f64,
+        span: f64,
+        y: &[f64],
+    ) -> Result<bool, SolverError> {
+        if !error.is_finite() {
+            stats.rejected_steps += 1;
+            self.h *= 0.1;
+            self.last_rejected = true;
+            if self.h < 16.0 * f64::EPSILON * t.abs().max(span) {
+                return Err(SolverError::NonFinite { t, y: y.to_vec() });
+            }
+            return Ok(false);
+        }
+        if error > 1.0 {
+            stats.rejected_steps += 1;
+            self.h *= (0.9 * error.powf(-self.exponent)).clamp(0.2, 1.0);
+            self.last_rejected = true;
+            return Ok(false);
+        }
+        stats.accepted_steps += 1;
+        Ok(true)
+    }
+
+    /// A rejection for another reason (a singular iteration matrix): halve the step.
+    fn halve(&mut self, stats: &mut SolverStats) {
+        stats.rejected_steps += 1;
+        self.h *= 0.5;
+        self.last_rejected = true;
+    }
+
+    /// The step after an accepted one: `0.9 error^-exponent` times `h`, within
+    /// `[0.2, growth]`, not growing right after a rejection, at most `max_step`.
+    fn accepted(&mut self, error: f64, max_step: f64) {
+        let mut factor = (0.9 * error.max(1e-10).powf(-self.exponent)).clamp(0.2, self.growth);
+        if self.last_rejected {
+            factor = factor.min(1.0);
+        }
+        self.last_rejected = false;
+        self.h = (self.h * factor).min(max_step);
+    }
+}
+
+/// The start of the steppers whose first stage is `f` at the step's start and whose systems
+/// may prepare a Jacobian there (Rosenbrock-W, exponential): the first step
+/// (`options.initial_step_s` or the heuristic), then `f(t, y)` into `k[0]` last, so that the
+/// system's state is that of the step's start (non-finite is an error), and the events'
+/// initial values.
+fn begin_at_state<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t: f64,
+    span: f64,
+    options: &SolverOptions,
+    w: &mut Work,
+    stats: &mut SolverStats,
+) -> Result<f64, SolverError> {
+    let h = match options.initial_step_s {
+        Some(h) if h > 0.0 => h,
+        _ => {
+            system.rhs(t, &w.y, &mut w.k[0]);
+            stats.rhs_evaluations += 1;
+            initial_step(system, t, options, w, stats)
+        }
+    }
+    .min(options.max_step_s)
+    .min(span);
+    system.rhs(t, &w.y, &mut w.k[0]);
+    stats.rhs_evaluations += 1;
+    if !all_finite(&w.k[0]) {
+        return Err(SolverError::NonFinite { t, y: w.y.clone() });
+    }
+    if system.event_count() > 0 {
+        system.events(t, &w.y, &mut w.g_old);
+    }
+    Ok(h)
+}
+
+/// An accepted step of the steppers whose end slope is evaluated after acceptance
+/// (Rosenbrock-W, exponential): `f(t_new, y_new)` into `k[6]`, then [`Trace::accept`].
+/// Returns the solution if the solve ends here, else the new time (with `k[0]` finite).
+#[allow(clippy::too_many_arguments)]
+fn accept_with_end_slope<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    trace: &mut Trace,
+    w: &mut Work,
+    stats: &mut SolverStats,
+    t: f64,
+    h: f64,
+    t_end: f64,
+    last: bool,
+) -> Result<Result<Solution, f64>, SolverError> {
+    let t_new = if last { t_end } else { t + h };
+    system.rhs(t_new, &w.y_new, &mut w.k[6]);
+    stats.rhs_evaluations += 1;
+    let step = Accepted { t, h, t_new, last };
+    if let Some(solution) = trace.accept(system, w, step, stats) {
+        return Ok(Ok(solution));
+    }
+    if !all_finite(&w.k[0]) {
+        return Err(SolverError::NonFinite {
+            t: t_new,
+            y: w.y.clone(),
+        });
+    }
+    Ok(Err(t_new))
 }
 
 /// The checks before every step attempt, shared by the steppers: counts the attempt, fails

@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, guard_step, initial_step, lu, Accepted, OdeSystem, Solution, SolverError,
-    SolverOptions, SolverStats, Trace, Work,
+    accept_with_end_slope, all_finite, begin_at_state, guard_step, lu, OdeSystem, Solution,
+    SolverError, SolverOptions, SolverStats, StepControl, Trace, Work,
 };
 
 /// Number of stages.
@@ -389,90 +389,47 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
 
     let span = t_end - t0;
-    let mut h = match options.initial_step_s {
-        Some(h) if h > 0.0 => h,
-        _ => {
-            system.rhs(t, &w.y, &mut w.k[0]);
-            stats.rhs_evaluations += 1;
-            initial_step(system, t, options, &mut w, &mut stats)
-        }
-    }
-    .min(options.max_step_s)
-    .min(span);
-    // f(t, y) last, so that the system's state is that of the step's start.
-    system.rhs(t, &w.y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
-    if !all_finite(&w.k[0]) {
-        return Err(SolverError::NonFinite { t, y: w.y.clone() });
-    }
-    if n_events > 0 {
-        system.events(t, &w.y, &mut w.g_old);
-    }
+    let mut c = StepControl {
+        h: begin_at_state(system, t, span, options, &mut w, &mut stats)?,
+        last_rejected: false,
+        exponent: tr.error_exponent,
+        growth: 5.0,
+    };
     let mut attempts = 0usize;
-    let mut last_rejected = false;
     let mut prepared = false;
 
     loop {
-        let last_step = guard_step(&mut attempts, t, &mut h, t_end, span, options, &w.y)?;
-        if !prepared || last_rejected {
-            if !lin.prepare(system, t, &w.y, last_rejected, &mut stats) {
+        let last_step = guard_step(&mut attempts, t, &mut c.h, t_end, span, options, &w.y)?;
+        if !prepared || c.last_rejected {
+            if !lin.prepare(system, t, &w.y, c.last_rejected, &mut stats) {
                 return Err(SolverError::NonFinite { t, y: w.y.clone() });
             }
             prepared = true;
         }
+        let h = c.h;
         if !lin.factor(h * tr.gamma, &mut stats) {
-            stats.rejected_steps += 1;
-            h *= 0.5;
-            last_rejected = true;
+            c.halve(&mut stats);
             continue;
         }
         let error = attempt(
             system, t, h, &mut w, &mut st, &mut lin, tr, options, &mut stats,
         );
-        if !error.is_finite() {
-            stats.rejected_steps += 1;
-            h *= 0.1;
-            last_rejected = true;
-            if h < 16.0 * f64::EPSILON * t.abs().max(span) {
-                return Err(SolverError::NonFinite { t, y: w.y.clone() });
-            }
+        if !c.judge(error, &mut stats, t, span, &w.y)? {
             continue;
         }
-        if error > 1.0 {
-            stats.rejected_steps += 1;
-            h *= (0.9 * error.powf(-tr.error_exponent)).clamp(0.2, 1.0);
-            last_rejected = true;
-            continue;
-        }
-
-        // Accepted step: f at the new point (the next step's first stage, and the Hermite
+        // Accepted: f at the new point (the next step's first stage, and the Hermite
         // interpolant's end slope).
-        stats.accepted_steps += 1;
-        let t_new = if last_step { t_end } else { t + h };
-        system.rhs(t_new, &w.y_new, &mut w.k[6]);
-        stats.rhs_evaluations += 1;
-        let step = Accepted {
-            t,
-            h,
-            t_new,
-            last: last_step,
-        };
-        if let Some(solution) = trace.accept(system, &mut w, step, &mut stats) {
-            return Ok(solution);
-        }
-        t = t_new;
-        if !all_finite(&w.k[0]) {
-            return Err(SolverError::NonFinite { t, y: w.y.clone() });
+        let accepted = accept_with_end_slope(
+            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step,
+        )?;
+        match accepted {
+            Ok(solution) => return Ok(solution),
+            Err(t_new) => t = t_new,
         }
         lin.jac_current = false;
         lin.jac_age += 1;
         prepared = false;
-        let mut factor = (0.9 * error.max(1e-10).powf(-tr.error_exponent)).clamp(0.2, 5.0);
-        if last_rejected {
-            factor = factor.min(1.0);
-        }
-        last_rejected = false;
-        h = (h * factor).min(options.max_step_s);
+        c.accepted(error, options.max_step_s);
     }
 }
 

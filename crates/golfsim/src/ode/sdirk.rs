@@ -22,8 +22,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, begin, guard_step, lu, Accepted, OdeSystem, Solution, SolverError, SolverOptions,
-    SolverStats, Trace, Work,
+    all_finite, begin, error_norm, guard_step, lu, Accepted, OdeSystem, Solution, SolverError,
+    SolverOptions, SolverStats, Trace, Work,
 };
 
 /// Number of stages.
@@ -260,18 +260,8 @@ fn attempt<S: OdeSystem + ?Sized>(
         im.delta[r] = h * e;
     }
     lu::solve(&im.matrix, &im.pivots, &mut im.delta);
-    let mut sum = 0.0;
-    for r in 0..n {
-        let scale = options.atol + options.rtol * w.y[r].abs().max(w.y_new[r].abs());
-        let q = if scale > 0.0 {
-            im.delta[r] / scale
-        } else {
-            im.delta[r] / f64::MIN_POSITIVE
-        };
-        sum += q * q;
-    }
     Attempt::Done {
-        error: (sum / n.max(1) as f64).sqrt(),
+        error: error_norm(&im.delta[..n], &w.y[..n], &w.y_new[..n], options),
         slow,
     }
 }
