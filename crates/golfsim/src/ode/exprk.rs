@@ -28,27 +28,34 @@
 //! `a_54 = phi_{2,1/2}/4 - a_52`, `b_4 = -phi_{2,1} + 4 phi_{3,1}`, `b_5 = 4 phi_{2,1} -
 //! 8 phi_{3,1}`.
 //!
-//! Error estimate. The method has no embedded pair, and every solution of stiff order 3 built
-//! from its own stages is blind to two of the four trees of order 4 (its nodes are only 0,
-//! 1/2 and 1, and such weights integrate cubics exactly): tried first, it let steps through
-//! whose errors were a hundred times the tolerance on the impact (the energy balance at
-//! rtol 1e-10 closed to 1.4e-6 only). So one more stage, at a fourth node, serves the
-//! estimate: `U_6 = y_n + h/4 phi_{1,1/4} f_n + h/16 phi_{2,1/4} (D_2 + D_3)` (its
-//! `psi_2` vanishes, as for `U_4`, `U_5`), and the embedded solution with weights
-//! `b_4 - 4/3 (phi_2 - 2 phi_3)` on `D_4` and `16/3 (phi_2 - 2 phi_3)` on `D_6` has stiff
-//! order 3 (Hochbruck & Ostermann, Table 5.1) and sees all four trees. The estimate is
-//! `h (phi_{2,1} - 2 phi_{3,1}) (-2/3 D_4 + 4 D_5 - 16/3 D_6)`. Its scale follows the
-//! tolerance again (the energy balance at rtol 1e-10: 3.9e-11).
+//! Error estimate. The method has no embedded pair. Solutions of stiff order 3 built from
+//! its own stages (`beta (2 D_5 - D_2 - D_3)`: `c_2 = c_3` cancels their `psi_2`) are blind
+//! to two of the four trees of order 4 (the nodes are only 0, 1/2 and 1, and such weights
+//! integrate cubics exactly): alone, that estimate let steps through whose errors were a
+//! hundred times the tolerance on the impact (the energy balance at rtol 1e-10 closed to
+//! 1.4e-6 only). One more stage at a fourth node, `U_6 = y_n + h/4 phi_{1,1/4} f_n + h/16
+//! phi_{2,1/4} (D_2 + D_3)` (its `psi_2` vanishes, as for `U_4` and `U_5`), gives the
+//! embedded solution with weights `b_4 - 4/3 (phi_2 - 2 phi_3)` on `D_4` and
+//! `16/3 (phi_2 - 2 phi_3)` on `D_6`, also of stiff order 3 (Hochbruck & Ostermann, Table
+//! 5.1), which sees those trees but is exactly zero on linear problems (its stability
+//! polynomial is the method's): alone, it integrated the 20-segment chain's stiff springs
+//! unstably (78.1 m/s instead of 72.73). The estimate is the sum of the two, still of stiff
+//! order 3:
+//!
+//! ```text
+//! err = h (phi_{2,1} - 2 phi_{3,1}) (-2/3 D_4 + 4 D_5 - 16/3 D_6) + h phi_{2,1} (2 D_5 - D_2 - D_3)
+//! ```
+//!
+//! Its scale follows the tolerance (the energy balance without friction: 6.8e-7 at rtol 1e-6
+//! down to 2.2e-13 at 1e-12), and the chain gives Dormand-Prince's launch.
 //!
 //! The operator functions never form an `n x n` matrix: for `g` analytic,
 //! `g(c h L) = g(0) I + c h P g_1(c h Q P) Q` with `g_1(z) = (g(z) - g(0)) / z`, and
 //! `phi_k(z) = 1/k! + z phi_{k+1}(z)`; so everything reduces to `phi_2 .. phi_4` of the
 //! `r x r` matrix `Z = c h Q P`, computed by a Taylor series at `Z / 2^s` and the doubling
 //! formula `phi_k(2 Z) = 2^-k (e^Z phi_k(Z) + sum_{j=1..k} phi_j(Z) / (k - j)!)` (Skaflestad
-//! & Wright 2009, *Appl. Numer. Math.* 59, 783-799). `Z_1 = 2 Z_1/2`: one more doubling.
-//!
-//! The powers of `1/2` share the matrix functions: `phi_k(Z_1/4)` by the series, then two
-//! doublings for `Z_1/2` and `Z_1`.
+//! & Wright 2009, *Appl. Numer. Math.* 59, 783-799). The three nodes' matrices are powers of
+//! two apart: `phi_k(Z_1/4)` by the series, then one doubling each for `Z_1/2` and `Z_1`.
 //!
 //! Six evaluations per step (stages 2 to 6 and `f(y_n+1)`, the next step's `f_n`), as many as
 //! Dormand-Prince. Dense output: the cubic Hermite interpolant on `(y, f)` at both ends of
