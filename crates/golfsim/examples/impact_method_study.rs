@@ -7,17 +7,12 @@
 //! `CLUB=rigid` runs the rigid full club instead; `WIDE=count` replaces the four deliveries
 //! by `count` spread over the usable range.
 
-use golfsim::ball::BallParams;
-use golfsim::club::{ClubParams, HeadParams};
 use golfsim::flight::Launch;
-use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
-use golfsim::impact::{
-    Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
-};
+use golfsim::impact::{Delivery, ImpactSolverParams};
 use golfsim::ode::Method;
 
-#[path = "../tests/common/deliveries.rs"]
-mod deliveries;
+#[path = "../tests/common/impact_cases.rs"]
+mod impact_cases;
 
 /// The four deliveries of the convergence test, or `WIDE=count` spread ones.
 fn deliveries() -> Vec<(&'static str, Delivery)> {
@@ -25,66 +20,26 @@ fn deliveries() -> Vec<(&'static str, Delivery)> {
         .ok()
         .and_then(|s| s.parse::<usize>().ok())
     {
-        Some(count) => deliveries::spread(count)
+        Some(count) => impact_cases::spread(count)
             .into_iter()
             .map(|d| ("wide", d))
             .collect(),
-        None => deliveries::convergence_set(),
+        None => impact_cases::convergence_set(),
     }
 }
 
-/// Launch, right-hand-side evaluations and seconds per impact.
+/// Launch, right-hand-side evaluations and seconds per impact (the model built each time
+/// included: a rough figure; the criterion benchmarks time the impact alone).
 fn run(solver: &ImpactSolverParams, d: &Delivery, repeats: usize) -> (Launch, usize, f64) {
     let rigid = std::env::var("CLUB").as_deref() == Ok("rigid");
     let t0 = std::time::Instant::now();
     let mut out = None;
     for _ in 0..repeats.max(1) {
-        out = Some(if rigid {
-            let mut impact = ImpactParams::default();
-            impact.full_club.shaft = FullClubShaft::Rigid;
-            let club = FullClubImpact::new(
-                &ClubParams::default(),
-                &BallParams::default(),
-                &impact,
-                9.81,
-            )
-            .unwrap()
-            .with_solver(solver.clone());
-            let o = club
-                .simulate(d, "d", ImpactRecording::OutcomesOnly)
-                .unwrap();
-            (
-                o.attached.outcome.launch,
-                o.attached.outcome.stats.rhs_evaluations,
-            )
-        } else {
-            let m = FreeBodyImpact::new(
-                &HeadParams::default(),
-                &BallParams::default(),
-                &ImpactParams::default(),
-                9.81,
-            )
-            .unwrap()
-            .with_solver(solver.clone());
-            let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
-            (o.launch, o.stats.rhs_evaluations)
-        });
+        out = Some(impact_cases::launch_and_evaluations(rigid, solver, d));
     }
     let dt = t0.elapsed().as_secs_f64() / repeats.max(1) as f64;
     let (launch, evals) = out.unwrap();
     (launch, evals, dt)
-}
-
-fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
-    let dv = (a.ball_speed_mps - b.ball_speed_mps).abs() * 3.6;
-    let ds = [
-        a.backspin_rpm - b.backspin_rpm,
-        a.sidespin_rpm - b.sidespin_rpm,
-        a.rifle_spin_rpm - b.rifle_spin_rpm,
-    ]
-    .iter()
-    .fold(0.0_f64, |m, x| m.max(x.abs()));
-    (dv, ds)
 }
 
 fn main() {
@@ -135,15 +90,15 @@ fn main() {
             let (a, e, dt) = run(&with(method, rtol, atol), d, repeats);
             let (b, _, _) = run(&with(method, 0.5 * rtol, 0.5 * atol), d, 1);
             if std::env::var("VERBOSE").is_ok() {
-                let (ev, es) = differences(&a, r);
-                let (hv, hs) = differences(&a, &b);
+                let (ev, es) = impact_cases::differences(&a, r);
+                let (hv, hs) = impact_cases::differences(&a, &b);
                 println!("  {name}: {e} evaluations, error {ev:.2e} km/h {es:.2e} rpm, halving {hv:.2e} km/h {hs:.2e} rpm");
             }
             ev = ev.max(e);
             us += dt * 1e6 / us_total;
-            let (dv, ds) = differences(&a, r);
+            let (dv, ds) = impact_cases::differences(&a, r);
             err = (err.0.max(dv), err.1.max(ds));
-            let (dv, ds) = differences(&a, &b);
+            let (dv, ds) = impact_cases::differences(&a, &b);
             half = (half.0.max(dv), half.1.max(ds));
         }
         println!(

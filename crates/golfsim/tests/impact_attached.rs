@@ -22,9 +22,9 @@ use golfsim::multibody::{
 use golfsim::shaft::RitzCounts;
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3};
 
-#[path = "common/deliveries.rs"]
-mod deliveries;
-use deliveries::oblique;
+#[path = "common/impact_cases.rs"]
+mod impact_cases;
+use impact_cases::oblique;
 
 /// Tight tolerances, Dormand-Prince for rigid and flexible hosts alike.
 fn tight() -> ImpactSolverParams {

@@ -7,18 +7,12 @@
 //! the convergence criterion (halving both tolerances) on deliveries spread over the usable
 //! range, not only the four.
 
-use golfsim::ball::BallParams;
-use golfsim::club::{ClubParams, HeadParams};
-use golfsim::flight::Launch;
-use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
-use golfsim::impact::{
-    Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
-};
+use golfsim::impact::ImpactSolverParams;
 use golfsim::ode::Method;
 
-#[path = "common/deliveries.rs"]
-mod deliveries;
-use deliveries::{convergence_set, spread};
+#[path = "common/impact_cases.rs"]
+mod impact_cases;
+use impact_cases::{convergence_set, differences, launch_and_evaluations as run, spread};
 
 fn dp45(rtol: f64, atol: f64) -> ImpactSolverParams {
     ImpactSolverParams {
@@ -27,49 +21,6 @@ fn dp45(rtol: f64, atol: f64) -> ImpactSolverParams {
         atol,
         ..ImpactSolverParams::default()
     }
-}
-
-/// Launch and evaluations of one impact: the free head, or the rigid club.
-fn run(rigid_club: bool, solver: &ImpactSolverParams, d: &Delivery) -> (Launch, usize) {
-    if rigid_club {
-        let mut impact = ImpactParams::default();
-        impact.full_club.shaft = FullClubShaft::Rigid;
-        let club = FullClubImpact::new(
-            &ClubParams::default(),
-            &BallParams::default(),
-            &impact,
-            9.81,
-        )
-        .unwrap()
-        .with_solver(solver.clone());
-        let o = club
-            .simulate(d, "d", ImpactRecording::OutcomesOnly)
-            .unwrap();
-        (
-            o.attached.outcome.launch,
-            o.attached.outcome.stats.rhs_evaluations,
-        )
-    } else {
-        let m = FreeBodyImpact::new(
-            &HeadParams::default(),
-            &BallParams::default(),
-            &ImpactParams::default(),
-            9.81,
-        )
-        .unwrap()
-        .with_solver(solver.clone());
-        let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
-        (o.launch, o.stats.rhs_evaluations)
-    }
-}
-
-fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
-    let speed_kmh = 3.6 * (a.ball_speed_mps - b.ball_speed_mps).abs();
-    let spin_rpm = (a.backspin_rpm - b.backspin_rpm)
-        .abs()
-        .max((a.sidespin_rpm - b.sidespin_rpm).abs())
-        .max((a.rifle_spin_rpm - b.rifle_spin_rpm).abs());
-    (speed_kmh, spin_rpm)
 }
 
 fn check(rigid_club: bool) {

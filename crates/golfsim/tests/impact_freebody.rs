@@ -10,9 +10,9 @@ use golfsim::impact::{
 };
 use golfsim::units::radps_to_rpm;
 
-#[path = "common/deliveries.rs"]
-mod deliveries;
-use deliveries::{convergence_set, oblique};
+#[path = "common/impact_cases.rs"]
+mod impact_cases;
+use impact_cases::{convergence_set, differences, oblique};
 
 /// A tight solver for the conservation and energy tests.
 fn tight() -> ImpactSolverParams {
@@ -296,14 +296,7 @@ fn launch_is_converged_halving_the_tolerance_moves_speed_under_0p01_kmh_and_spin
     for (name, d) in convergence_set() {
         let a = run(&m, &d).launch;
         let b = run(&half, &d).launch;
-        let dv = (a.ball_speed_mps - b.ball_speed_mps).abs() * 3.6;
-        let ds = [
-            a.backspin_rpm - b.backspin_rpm,
-            a.sidespin_rpm - b.sidespin_rpm,
-            a.rifle_spin_rpm - b.rifle_spin_rpm,
-        ]
-        .iter()
-        .fold(0.0_f64, |m, x| m.max(x.abs()));
+        let (dv, ds) = differences(&a, &b);
         eprintln!("{name}: halving rtol moves ball speed {dv:.2e} km/h, spin {ds:.2e} rpm");
         assert!(dv < 0.01, "{name}: ball speed moved {dv} km/h (limit 0.01)");
         assert!(ds < 1.0, "{name}: spin moved {ds} rpm (limit 1)");

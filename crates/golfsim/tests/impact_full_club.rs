@@ -14,9 +14,9 @@ use golfsim::impact::{
 use golfsim::shaft::ritz::ShapeBasis;
 use golfsim::shaft::RitzCounts;
 
-#[path = "common/deliveries.rs"]
-mod deliveries;
-use deliveries::oblique;
+#[path = "common/impact_cases.rs"]
+mod impact_cases;
+use impact_cases::oblique;
 
 fn model(shaft: ShaftModel, solver: ImpactSolverParams) -> FullClubImpact {
     let club = ClubParams::default();

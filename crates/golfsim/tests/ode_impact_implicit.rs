@@ -5,11 +5,14 @@
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
-use golfsim::flight::Launch;
 use golfsim::impact::{
     Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
 };
 use golfsim::ode::Method;
+
+#[path = "common/impact_cases.rs"]
+mod impact_cases;
+use impact_cases::differences;
 
 /// The tolerances at which Dormand-Prince (and SDIRK4) meet the convergence criterion with
 /// margin: Dormand-Prince's default before the exponential method `exp_rk4` (docs/impact.md).
@@ -44,15 +47,6 @@ fn full_club(impact: &ImpactParams) -> golfsim::impact::full_club::FullClubImpac
         9.81,
     )
     .unwrap()
-}
-
-fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
-    let speed_kmh = 3.6 * (a.ball_speed_mps - b.ball_speed_mps).abs();
-    let spin_rpm = (a.backspin_rpm - b.backspin_rpm)
-        .abs()
-        .max((a.sidespin_rpm - b.sidespin_rpm).abs())
-        .max((a.rifle_spin_rpm - b.rifle_spin_rpm).abs());
-    (speed_kmh, spin_rpm)
 }
 
 #[test]

@@ -447,7 +447,7 @@ impl AttachedImpact {
             atol,
             // The continuous solution, for the peak force's refinement and the history's
             // samples.
-            record: Record::Dense,
+            record: Record::Interpolant,
             method,
             ..SolverOptions::default()
         };
@@ -657,20 +657,22 @@ fn history_times(t0: f64, t_end: f64) -> Vec<f64> {
 
 /// The peak normal force and its time on the continuous solution: Brent's search
 /// ([`crate::search::brent_maximise`]) between the accepted steps around the largest sampled
-/// force, started at the parabola's vertex through the three (to 1e-12 s: the force then
-/// varies by far less than its round-off). Falls back to the tracker's value where the
-/// largest sample has no neighbour on both sides.
+/// force, started at that sample (its first step is the parabola through the three), to
+/// 1e-12 s: the force then varies by far less than its round-off. The largest sample itself
+/// where it has no accepted step on both sides.
 fn refine_peak(
     system: &mut ImpactSystem<'_>,
     solution: &ode::Solution,
     peak: &PeakTracker,
 ) -> Result<(f64, f64), ImpactError> {
+    let (t_largest, f_largest) = peak.largest;
     let Some((lo, hi)) = peak.bracket else {
-        return Ok((peak.t_s, peak.force_n));
+        return Ok((t_largest, f_largest));
     };
     let impact = system.impact;
     let mut y = vec![0.0; solution.y.len()];
     let mut failure = None;
+    // Brent keeps the best point it evaluated, so the result is never below the sample.
     let (t, f) = crate::search::brent_maximise(
         |t| {
             if let Err(e) = solution.interpolate(t, &mut y) {
@@ -685,71 +687,40 @@ fn refine_peak(
         },
         lo,
         hi,
-        peak.t_s.clamp(lo, hi),
+        t_largest,
         1e-12,
     );
-    if let Some(e) = failure {
-        return Err(e.into());
+    match failure {
+        Some(e) => Err(e.into()),
+        None => Ok((t, f)),
     }
-    Ok(if f >= peak.force_n {
-        (t, f)
-    } else {
-        (peak.t_s, peak.force_n)
-    })
 }
 
-/// The largest normal force seen, refined by a parabola through three accepted steps, and
-/// the accepted steps around the largest sample (for [`refine_peak`]).
+/// The largest normal force at the accepted steps and the accepted steps on both sides of it
+/// (for [`refine_peak`]).
 #[derive(Clone, Copy, Debug, Default)]
 struct PeakTracker {
-    samples: [(f64, f64); 3],
-    count: usize,
-    force_n: f64,
-    t_s: f64,
-    /// The largest sample so far and the step before it; its bracket once the next step
-    /// is known.
+    /// The last accepted step's time, if any.
+    last_t: Option<f64>,
+    /// The largest sample `(t, f)` so far, and the step before it.
     largest: (f64, f64),
     before_largest: Option<f64>,
+    /// The steps before and after the largest sample, once the one after is known.
     bracket: Option<(f64, f64)>,
 }
 
 impl PeakTracker {
     fn push(&mut self, t: f64, f: f64) {
-        let previous = (self.count > 0).then_some(self.samples[2].0);
-        self.samples = [self.samples[1], self.samples[2], (t, f)];
-        self.count += 1;
-        if self.count > 1 && self.samples[1].0 == self.largest.0 {
+        let previous = self.last_t;
+        if previous.is_some() && previous == Some(self.largest.0) {
             self.bracket = self.before_largest.map(|t0| (t0, t));
         }
-        if f > self.largest.1 || self.count == 1 {
+        if previous.is_none() || f > self.largest.1 {
             self.largest = (t, f);
             self.before_largest = previous;
             self.bracket = None;
         }
-        if f > self.force_n {
-            self.force_n = f;
-            self.t_s = t;
-        }
-        if self.count >= 3 {
-            let [(t0, f0), (t1, f1), (t2, f2)] = self.samples;
-            if f1 >= f0 && f1 >= f2 && f1 > 0.0 {
-                // Vertex of the parabola through the three points (unequal spacing).
-                let d01 = (f1 - f0) / (t1 - t0);
-                let d12 = (f2 - f1) / (t2 - t1);
-                let curvature = (d12 - d01) / (t2 - t0);
-                if curvature < 0.0 {
-                    // f(t) = f0 + d01 (t - t0) + curvature (t - t0)(t - t1)
-                    let tv = 0.5 * (t0 + t1) - 0.5 * d01 / curvature;
-                    if tv > t0 && tv < t2 {
-                        let fv = f0 + d01 * (tv - t0) + curvature * (tv - t0) * (tv - t1);
-                        if fv > self.force_n {
-                            self.force_n = fv;
-                            self.t_s = tv;
-                        }
-                    }
-                }
-            }
-        }
+        self.last_t = Some(t);
     }
 }
 
@@ -795,7 +766,8 @@ struct WSolver {
     g: Vec<f64>,
     /// `U = M^-1 G^T`, column-major (nv x 3).
     u: Vec<f64>,
-    /// `D G`, row-major (3 x nv), for the dense path's `G^T D G`.
+    /// `D G`, row-major (3 x nv): the exponential integrator's `Q`, the dense path's
+    /// `G^T D G`.
     dg: Vec<f64>,
     d: Matrix3<f64>,
     da: Matrix3<f64>,
@@ -966,13 +938,14 @@ impl OdeSystem for ImpactSystem<'_> {
                     mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
                 }
             }
-            if w.dense.is_none() {
-                // D G, the rows of Q in J = U (D G) for the exponential integrator.
-                for r in 0..3 {
-                    for j in 0..nv {
-                        w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
-                    }
+            // D G (3 x nv): the rows of Q in J = U (D G) for the exponential integrator, and
+            // the dense path's G^T (D G).
+            for r in 0..3 {
+                for j in 0..nv {
+                    w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
                 }
+            }
+            if w.dense.is_none() {
                 let mut a = Matrix3::zeros();
                 for i in 0..3 {
                     for j in 0..3 {
@@ -988,12 +961,6 @@ impl OdeSystem for ImpactSystem<'_> {
             dw.mass.copy_from(scratch.mass_matrix());
             dw.stiff.copy_from(c);
             if w.contact {
-                // D G once (3 x nv), then G^T (D G).
-                for r in 0..3 {
-                    for j in 0..nv {
-                        w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
-                    }
-                }
                 for i in 0..nv {
                     for j in 0..nv {
                         let mut gdg = 0.0;

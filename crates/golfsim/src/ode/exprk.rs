@@ -65,14 +65,15 @@ use nalgebra::Matrix3;
 
 use super::rosenbrock::fill_hermite;
 use super::{
-    accept_with_end_slope, all_finite, begin_at_state, error_norm, guard_step, LowRankW, OdeSystem,
+    accept_with_end_slope, all_finite, begin, error_norm, guard_step, LowRankW, OdeSystem,
     Solution, SolverError, SolverOptions, SolverStats, StepControl, Trace, Work,
 };
 
 /// The largest rank of the low-rank part.
 pub(super) const MAX_RANK: usize = 3;
 
-/// `phi_0 .. phi_4` of a small matrix (the leading `rank x rank` block of 3 x 3 storage).
+/// `phi_0 .. phi_4` of a 3 x 3 matrix (of rank-`r` storage only the leading `r x r` block is
+/// read: the matrices are block diagonal when the rest of `Z` is zero).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Phi {
     pub phi: [Matrix3<f64>; 5],
@@ -82,8 +83,7 @@ pub(super) struct Phi {
 const INV_FACTORIAL: [f64; 5] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
 
 impl Phi {
-    /// `phi_0 .. phi_4` of `z` (zero outside the leading `rank x rank` block) and the
-    /// number of doublings `s` used: `phi_4` by its Taylor series to degree 14 at
+    /// `phi_0 .. phi_4` of `z` and the number of doublings `s` used: `phi_4` by its Taylor series to degree 14 at
     /// `Y = z / 2^s` with `||Y||_1 <= 1` (truncation below `e / 19! < 3e-17`), the others by
     /// `phi_k(Y) = 1/k! I + Y phi_{k+1}(Y)`, then `s` doublings.
     pub(super) fn of(z: &Matrix3<f64>) -> (Self, u32) {
@@ -97,11 +97,10 @@ impl Phi {
             s += 1;
         }
         let y = z * scale;
-        const DEGREE: usize = 14;
         let mut phi = [Matrix3::zeros(); 5];
-        let mut acc = Matrix3::identity() * inv_factorial(DEGREE + 4);
+        let mut acc = Matrix3::identity() * PHI4_TAYLOR[DEGREE];
         for m in (0..DEGREE).rev() {
-            acc = y * acc + Matrix3::identity() * inv_factorial(m + 4);
+            acc = y * acc + Matrix3::identity() * PHI4_TAYLOR[m];
         }
         phi[4] = acc;
         for k in (0..4).rev() {
@@ -130,9 +129,20 @@ impl Phi {
     }
 }
 
-fn inv_factorial(k: usize) -> f64 {
-    (1..=k).fold(1.0, |acc, i| acc / i as f64)
-}
+/// Degree of the Taylor series of `phi_4`.
+const DEGREE: usize = 14;
+
+/// `1 / (m + 4)!` for `m = 0 ..= DEGREE`: the coefficients of `phi_4`'s series.
+const PHI4_TAYLOR: [f64; DEGREE + 1] = {
+    let mut c = [0.0; DEGREE + 1];
+    c[0] = 1.0 / 24.0;
+    let mut m = 1;
+    while m <= DEGREE {
+        c[m] = c[m - 1] / (m + 4) as f64;
+        m += 1;
+    }
+    c
+};
 
 /// An operator function `g(c h L) = g0 I + P C Q` of the step: its value at zero and the
 /// `r x r` matrix `C`.
@@ -443,10 +453,10 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
 
     let span = t_end - t0;
-    // 1 / (embedded order + 1).
     let mut c = StepControl {
-        h: begin_at_state(system, t, span, options, &mut w, &mut stats)?,
+        h: begin(system, t, span, options, &mut w, &mut stats, true)?,
         last_rejected: false,
+        // 1 / (embedded order + 1).
         exponent: 0.25,
         growth: 5.0,
     };
@@ -480,6 +490,17 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn inv_factorial(k: usize) -> f64 {
+        (1..=k).fold(1.0, |acc, i| acc / i as f64)
+    }
+
+    #[test]
+    fn the_series_coefficients_are_one_over_m_plus_4_factorial() {
+        for (m, c) in PHI4_TAYLOR.iter().enumerate() {
+            assert_eq!(*c, inv_factorial(m + 4), "m = {m}");
+        }
+    }
 
     /// Scalar `phi_k(z)` by its recurrence from `e^z` (accurate for `|z| >= 1`).
     fn phi_scalar(k: usize, z: f64) -> f64 {

@@ -172,6 +172,21 @@ pub enum Record {
     Steps,
     /// The steps and the continuous interpolant of each, for [`Solution::interpolate`].
     Dense,
+    /// The continuous interpolant of each step only (no samples): for a caller that reads
+    /// the solution between steps and needs no step list (the impact's peak and history).
+    Interpolant,
+}
+
+impl Record {
+    /// Whether `(t, y)` samples are kept.
+    fn samples(self) -> bool {
+        matches!(self, Record::Steps | Record::Dense)
+    }
+
+    /// Whether each step's interpolant is kept.
+    fn dense(self) -> bool {
+        matches!(self, Record::Dense | Record::Interpolant)
+    }
 }
 
 /// Integration options.
@@ -329,12 +344,13 @@ pub struct Solution {
 }
 
 impl Solution {
-    /// The continuous solution at `t` (needs [`Record::Dense`]); `t` within the integrated span.
+    /// The continuous solution at `t` (needs [`Record::Dense`] or [`Record::Interpolant`]); `t`
+    /// within the integrated span.
     pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SolverError> {
         if self.dense.is_empty() {
             return Err(SolverError::Interpolation {
                 t,
-                why: "no dense output was recorded (use Record::Dense)",
+                why: "no dense output was recorded (use Record::Dense or Record::Interpolant)",
             });
         }
         let first = &self.dense[0];
@@ -519,7 +535,7 @@ impl Trace {
     /// `(t, y)`.
     fn new(record: Record, fill_dense: fn(&mut Work, f64), fsal: usize, t: f64, y: &[f64]) -> Self {
         let mut samples = Vec::new();
-        if record != Record::Nothing {
+        if record.samples() {
             samples.push((t, y.to_vec()));
         }
         Self {
@@ -546,7 +562,7 @@ impl Trace {
 
     /// Records the dense step of `step` when dense output is asked for.
     fn push_dense(&mut self, step: Accepted, w: &Work) {
-        if self.record == Record::Dense {
+        if self.record.dense() {
             self.dense.push(DenseStep {
                 t0: step.t,
                 h: step.h,
@@ -579,7 +595,7 @@ impl Trace {
             crossed =
                 (0..n_events).any(|i| crosses(system.event_direction(i), w.g_old[i], w.g_new[i]));
         }
-        if crossed || self.record == Record::Dense {
+        if crossed || self.record.dense() {
             (self.fill_dense)(w, h);
         }
 
@@ -613,7 +629,7 @@ impl Trace {
             let mut ye = vec![0.0; n];
             evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
             self.push_dense(step, w);
-            if self.record != Record::Nothing {
+            if self.record.samples() {
                 self.samples.push((te, ye.clone()));
             }
             return Some(self.finish(te, ye, StopReason::Event { index }, *stats));
@@ -633,7 +649,7 @@ impl Trace {
         if n_events > 0 {
             system.events(t_new, &w.y, &mut w.g_old);
         }
-        if self.record != Record::Nothing {
+        if self.record.samples() {
             self.samples.push((t_new, w.y.clone()));
         }
         if last {
@@ -699,7 +715,7 @@ pub fn integrate<S: OdeSystem + ?Sized>(
 
     let span = t_end - t0;
     let mut c = StepControl {
-        h: begin(system, t, span, options, &mut w, &mut stats)?,
+        h: begin(system, t, span, options, &mut w, &mut stats, false)?,
         last_rejected: false,
         exponent: 0.2,
         growth: 10.0,
@@ -794,11 +810,12 @@ fn step<S: OdeSystem + ?Sized>(
     (sum / n.max(1) as f64).sqrt()
 }
 
-/// Hairer's initial step heuristic (HNW I, II.4).
-/// The start shared by the explicit and the SDIRK stepper: `f` at `(t, y)` into `k[0]`
-/// (non-finite is an error), the events' initial values, and the first step size
-/// (`options.initial_step_s` or the Hairer-Wanner heuristic), capped by the largest step and
-/// the span.
+/// The start shared by the steppers: `f` at `(t, y)` into `k[0]` (non-finite is an error),
+/// the events' initial values, and the first step size (`options.initial_step_s` or the
+/// Hairer-Wanner heuristic), capped by the largest step and the span. With `state_last`
+/// (the steppers whose systems prepare a Jacobian at the step's start: Rosenbrock-W,
+/// exponential) `f(t, y)` is evaluated again after the heuristic's trial evaluations, so
+/// that the system's state is that of the step's start.
 fn begin<S: OdeSystem + ?Sized>(
     system: &mut S,
     t: f64,
@@ -806,6 +823,7 @@ fn begin<S: OdeSystem + ?Sized>(
     options: &SolverOptions,
     w: &mut Work,
     stats: &mut SolverStats,
+    state_last: bool,
 ) -> Result<f64, SolverError> {
     system.rhs(t, &w.y, &mut w.k[0]);
     stats.rhs_evaluations += 1;
@@ -817,7 +835,14 @@ fn begin<S: OdeSystem + ?Sized>(
     }
     let h = match options.initial_step_s {
         Some(h) if h > 0.0 => h,
-        _ => initial_step(system, t, options, w, stats),
+        _ => {
+            let h = initial_step(system, t, options, w, stats);
+            if state_last {
+                system.rhs(t, &w.y, &mut w.k[0]);
+                stats.rhs_evaluations += 1;
+            }
+            h
+        }
     };
     Ok(h.min(options.max_step_s).min(span))
 }
@@ -881,40 +906,6 @@ impl StepControl {
         self.last_rejected = false;
         self.h = (self.h * factor).min(max_step);
     }
-}
-
-/// The start of the steppers whose first stage is `f` at the step's start and whose systems
-/// may prepare a Jacobian there (Rosenbrock-W, exponential): the first step
-/// (`options.initial_step_s` or the heuristic), then `f(t, y)` into `k[0]` last, so that the
-/// system's state is that of the step's start (non-finite is an error), and the events'
-/// initial values.
-fn begin_at_state<S: OdeSystem + ?Sized>(
-    system: &mut S,
-    t: f64,
-    span: f64,
-    options: &SolverOptions,
-    w: &mut Work,
-    stats: &mut SolverStats,
-) -> Result<f64, SolverError> {
-    let h = match options.initial_step_s {
-        Some(h) if h > 0.0 => h,
-        _ => {
-            system.rhs(t, &w.y, &mut w.k[0]);
-            stats.rhs_evaluations += 1;
-            initial_step(system, t, options, w, stats)
-        }
-    }
-    .min(options.max_step_s)
-    .min(span);
-    system.rhs(t, &w.y, &mut w.k[0]);
-    stats.rhs_evaluations += 1;
-    if !all_finite(&w.k[0]) {
-        return Err(SolverError::NonFinite { t, y: w.y.clone() });
-    }
-    if system.event_count() > 0 {
-        system.events(t, &w.y, &mut w.g_old);
-    }
-    Ok(h)
 }
 
 /// An accepted step of the steppers whose end slope is evaluated after acceptance
@@ -981,6 +972,7 @@ fn guard_step(
     Ok(last_step)
 }
 
+/// Hairer's initial step heuristic (HNW I, II.4).
 fn initial_step<S: OdeSystem + ?Sized>(
     system: &mut S,
     t: f64,
@@ -1194,6 +1186,26 @@ mod tests {
         assert!(worst < 1e-7, "dense output error {worst:e} >= 1e-7");
         assert!(sol.interpolate(3.5, &mut out).is_err());
         assert!(sol.samples.len() == sol.stats.accepted_steps + 1);
+        // The interpolant alone: the same continuous solution, no samples.
+        let only = integrate(
+            &mut Oscillator,
+            0.0,
+            &[0.0, 1.0],
+            3.0,
+            &SolverOptions {
+                record: Record::Interpolant,
+                ..options
+            },
+        )
+        .unwrap();
+        assert!(only.samples.is_empty());
+        let mut other = [0.0; 2];
+        for i in 0..=300 {
+            let t = i as f64 * 0.01;
+            sol.interpolate(t, &mut out).unwrap();
+            only.interpolate(t, &mut other).unwrap();
+            assert_eq!(out, other, "t = {t}");
+        }
     }
 
     struct Blowup;

@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    accept_with_end_slope, all_finite, begin_at_state, guard_step, lu, OdeSystem, Solution,
-    SolverError, SolverOptions, SolverStats, StepControl, Trace, Work,
+    accept_with_end_slope, all_finite, begin, guard_step, lu, OdeSystem, Solution, SolverError,
+    SolverOptions, SolverStats, StepControl, Trace, Work,
 };
 
 /// Number of stages.
@@ -390,7 +390,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
 
     let span = t_end - t0;
     let mut c = StepControl {
-        h: begin_at_state(system, t, span, options, &mut w, &mut stats)?,
+        h: begin(system, t, span, options, &mut w, &mut stats, true)?,
         last_rejected: false,
         exponent: tr.error_exponent,
         growth: 5.0,

@@ -303,7 +303,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let mut trace = Trace::new(options.record, fill_hermite, STAGES, t, &w.y);
 
     let span = t_end - t0;
-    let mut h = begin(system, t, span, options, &mut w, &mut stats)?;
+    let mut h = begin(system, t, span, options, &mut w, &mut stats, false)?;
     let mut attempts = 0usize;
     let mut last_rejected = false;
 

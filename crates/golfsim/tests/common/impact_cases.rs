@@ -1,10 +1,18 @@
-//! Deliveries shared by the impact tests: the oblique one, the four of the convergence
-//! criterion, and a fixed spread over the usable range.
+//! What the impact tests (and `examples/impact_method_study.rs`) share: the oblique
+//! delivery, the four of the convergence criterion, a fixed spread over the usable range,
+//! one impact of the free head or the rigid club, and the launch differences the criterion
+//! is stated in.
 
 // Each test binary uses some of these.
 #![allow(dead_code)]
 
-use golfsim::impact::Delivery;
+use golfsim::ball::BallParams;
+use golfsim::club::{ClubParams, HeadParams};
+use golfsim::flight::Launch;
+use golfsim::impact::full_club::{FullClubImpact, FullClubShaft};
+use golfsim::impact::{
+    Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
+};
 
 /// An oblique, off-centre strike at 48 m/s with all three head rotation rates.
 pub fn oblique() -> Delivery {
@@ -73,4 +81,54 @@ pub fn spread(count: usize) -> Vec<Delivery> {
             impact_vertical_mm: span(-15.0, 15.0),
         })
         .collect()
+}
+
+/// Launch and right-hand-side evaluations of one impact of the default head and ball with
+/// `solver`: the free head, or the rigid club on its loaded grip.
+pub fn launch_and_evaluations(
+    rigid_club: bool,
+    solver: &ImpactSolverParams,
+    d: &Delivery,
+) -> (Launch, usize) {
+    if rigid_club {
+        let mut impact = ImpactParams::default();
+        impact.full_club.shaft = FullClubShaft::Rigid;
+        let club = FullClubImpact::new(
+            &ClubParams::default(),
+            &BallParams::default(),
+            &impact,
+            9.81,
+        )
+        .unwrap()
+        .with_solver(solver.clone());
+        let o = club
+            .simulate(d, "d", ImpactRecording::OutcomesOnly)
+            .unwrap();
+        (
+            o.attached.outcome.launch,
+            o.attached.outcome.stats.rhs_evaluations,
+        )
+    } else {
+        let m = FreeBodyImpact::new(
+            &HeadParams::default(),
+            &BallParams::default(),
+            &ImpactParams::default(),
+            9.81,
+        )
+        .unwrap()
+        .with_solver(solver.clone());
+        let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
+        (o.launch, o.stats.rhs_evaluations)
+    }
+}
+
+/// The convergence criterion's measures of two launches: ball speed difference [km/h] and
+/// the largest spin component difference [rpm].
+pub fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
+    let speed_kmh = 3.6 * (a.ball_speed_mps - b.ball_speed_mps).abs();
+    let spin_rpm = (a.backspin_rpm - b.backspin_rpm)
+        .abs()
+        .max((a.sidespin_rpm - b.sidespin_rpm).abs())
+        .max((a.rifle_spin_rpm - b.rifle_spin_rpm).abs());
+    (speed_kmh, spin_rpm)
 }
