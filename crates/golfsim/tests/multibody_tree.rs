@@ -19,8 +19,67 @@ fn random_models() -> Vec<Multibody> {
         .chain([
             Multibody::new(&models::chain(10)).unwrap(),
             Multibody::new(&models::arm_with_universal()).unwrap(),
+            Multibody::new(&shell_model(JointKind::SphericalParentFrame)).unwrap(),
+            Multibody::new(&shell_model(JointKind::Spherical)).unwrap(),
         ])
         .collect()
+}
+
+/// A free core with two uniform shells on ball joints of `kind`: one about the core's centre,
+/// one about an offset, turned joint frame. With `SphericalParentFrame` every body has
+/// constant rows of the mass matrix (computed and factored once); a third free body with a
+/// non-isotropic leaf, which never has, keeps the general path in the same model.
+fn shell_model(kind: JointKind) -> MultibodyDescription {
+    let free = |n: &str| JointDescription::new(n, JointKind::Free, [0.0; 3]);
+    let shell = |n: &str, at: [f64; 3]| JointDescription {
+        // (0.9, 0.1, -0.3, 0.2) normalised.
+        orientation_wxyz: {
+            let n = (0.95f64).sqrt();
+            [0.9 / n, 0.1 / n, -0.3 / n, 0.2 / n]
+        },
+        ..JointDescription::new(n, kind.clone(), at)
+    };
+    let iso = |j: f64| [[j, 0.0, 0.0], [0.0, j, 0.0], [0.0, 0.0, j]];
+    let mut d = MultibodyDescription {
+        gravity_mps2: [0.0, 0.0, -9.81],
+        ..Default::default()
+    };
+    d.bodies = vec![
+        BodyDescription::new(
+            "core",
+            WORLD,
+            free("core_free"),
+            0.04,
+            [0.0; 3],
+            [[5e-6, 1e-7, 0.0], [1e-7, 6e-6, 0.0], [0.0, 0.0, 4e-6]],
+        ),
+        BodyDescription::new(
+            "cover",
+            "core",
+            shell("cover_ball", [0.0; 3]),
+            0.006,
+            [0.0; 3],
+            iso(3e-6),
+        ),
+        BodyDescription::new(
+            "satellite",
+            "core",
+            shell("satellite_ball", [0.02, -0.01, 0.005]),
+            0.002,
+            [0.0; 3],
+            iso(1e-7),
+        ),
+        BodyDescription::new("other", WORLD, free("other_free"), 0.2, [0.0; 3], iso(2e-4)),
+        BodyDescription::new(
+            "lopsided",
+            "other",
+            shell("lopsided_ball", [0.0; 3]),
+            0.01,
+            [0.0; 3],
+            [[1e-6, 0.0, 0.0], [0.0, 2e-6, 0.0], [0.0, 0.0, 3e-6]],
+        ),
+    ];
+    d
 }
 
 #[test]
@@ -515,4 +574,113 @@ fn spatial_momentum_matches_finite_difference_of_body_point_jacobian_1e_7() {
         "{v_fd:?} vs {v_kin:?}"
     );
     let _: Option<&dyn ForceElement> = None;
+}
+
+#[test]
+fn ball_joint_in_parent_frame_coordinates_is_the_same_motion_as_in_child_coordinates_1e_12() {
+    // The same physical state in both conventions (v_joint = R v_child for each ball joint):
+    // the configuration rates are equal, the accelerations map the same way
+    // (d/dt (R w_c) = R w_c' since R' w_c = w_p x w_p = 0), and a configuration increment
+    // exp(R d) R = R exp(d) lands on the same pose.
+    let child = Multibody::new(&shell_model(JointKind::Spherical)).unwrap();
+    let parent = Multibody::new(&shell_model(JointKind::SphericalParentFrame)).unwrap();
+    let balls: Vec<usize> = (0..child.bodies().len())
+        .filter(|&i| child.bodies()[i].parent.is_some())
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let (mut sc, mut sp) = (child.scratch(), parent.scratch());
+    for _ in 0..10 {
+        let st = models::random_state(&child, &mut rng);
+        let mut sp_state = st.clone();
+        let delta_c = DVector::from_fn(child.nv(), |_, _| rng.gen_range(-0.3..0.3));
+        let mut delta_p = delta_c.clone();
+        let rotation = |i: usize, q: &DVector<f64>| {
+            let o = child.bodies()[i].q_offset;
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                q[o],
+                q[o + 1],
+                q[o + 2],
+                q[o + 3],
+            ))
+            .to_rotation_matrix()
+            .into_inner()
+        };
+        for &i in &balls {
+            let o = child.bodies()[i].v_offset;
+            let r = rotation(i, &st.q);
+            let w = r * Vector3::new(st.v[o], st.v[o + 1], st.v[o + 2]);
+            let d = r * Vector3::new(delta_c[o], delta_c[o + 1], delta_c[o + 2]);
+            for k in 0..3 {
+                sp_state.v[o + k] = w[k];
+                delta_p[o + k] = d[k];
+            }
+        }
+        let (mut qd_c, mut qd_p) = (vec![0.0; child.nq()], vec![0.0; child.nq()]);
+        child.configuration_rate(st.q.as_slice(), st.v.as_slice(), &mut qd_c);
+        parent.configuration_rate(sp_state.q.as_slice(), sp_state.v.as_slice(), &mut qd_p);
+        for (a, b) in qd_c.iter().zip(&qd_p) {
+            assert!((a - b).abs() < 1e-12, "configuration rate {a} vs {b}");
+        }
+        let a_c = child
+            .forward_dynamics(&st, &Inputs::default(), &mut sc)
+            .unwrap()
+            .clone();
+        let a_p = parent
+            .forward_dynamics(&sp_state, &Inputs::default(), &mut sp)
+            .unwrap()
+            .clone();
+        let mut mapped = a_c.clone();
+        for &i in &balls {
+            let o = child.bodies()[i].v_offset;
+            let w = rotation(i, &st.q) * Vector3::new(a_c[o], a_c[o + 1], a_c[o + 2]);
+            for k in 0..3 {
+                mapped[o + k] = w[k];
+            }
+        }
+        let err = (&mapped - &a_p).amax() / a_p.amax().max(1.0);
+        assert!(err < 1e-12, "accelerations differ by {err:e} relative");
+        let (mut q_c, mut q_p) = (st.q.clone(), st.q.clone());
+        child.integrate_configuration_in_place(&mut q_c, &delta_c);
+        parent.integrate_configuration_in_place(&mut q_p, &delta_p);
+        for &i in &balls {
+            let diff = (rotation(i, &q_c) - rotation(i, &q_p)).amax();
+            assert!(diff < 1e-12, "poses after the increment differ by {diff:e}");
+        }
+    }
+}
+
+#[test]
+fn constant_mass_matrix_rows_of_a_shell_on_a_free_core_equal_the_general_crba_1e_13() {
+    // In parent-frame coordinates the core-and-shells block is computed once; the same
+    // numbers must come out of the general route at any state. The general route here: the
+    // same model with one shell's inertia made very slightly non-isotropic (1e-9 relative),
+    // which disables the constant path, so the two mass matrices may differ by ~1e-9 of
+    // that shell's inertia but by nothing else.
+    let constant = Multibody::new(&shell_model(JointKind::SphericalParentFrame)).unwrap();
+    let mut d = shell_model(JointKind::SphericalParentFrame);
+    d.bodies[1].inertia_kgm2[2][2] *= 1.0 + 1e-9;
+    let general = Multibody::new(&d).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(10);
+    let (mut s1, mut s2) = (constant.scratch(), general.scratch());
+    let mut first: Option<DMatrix<f64>> = None;
+    for _ in 0..10 {
+        let st = models::random_state(&constant, &mut rng);
+        let m1 = constant.mass_matrix(&st, &mut s1).unwrap().clone();
+        let m2 = general.mass_matrix(&st, &mut s2).unwrap().clone();
+        let err = (&m1 - &m2).amax();
+        assert!(
+            err <= 3e-6 * 1e-9 + 1e-13 * m1.amax(),
+            "constant rows differ from the general CRBA by {err:e}"
+        );
+        // The core-and-shells block is the same at every state (exactly: it is copied), the
+        // other free body's varies.
+        let core = constant.bodies()[0].v_offset;
+        let n_core = 12;
+        let block = m1.view((core, core), (n_core, n_core)).into_owned();
+        if let Some(f) = &first {
+            assert_eq!(&block, f, "the constant block changed with the state");
+        } else {
+            first = Some(block);
+        }
+    }
 }

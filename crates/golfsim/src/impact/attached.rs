@@ -213,11 +213,15 @@ impl AttachedImpact {
             // The cover turns about the core's centre with three rotational freedoms: a
             // spherical (ball) joint, quaternion coordinates, no singularity and no loop
             // constraint. (A universal joint into a massless gimbal and a revolute gave the
-            // same launch conditions with one more body per evaluation.)
+            // same launch conditions with one more body per evaluation.) Its angular velocity
+            // in the core's coordinates: the uniform shell turns about its centre of mass, so
+            // the ball's block of the mass matrix is then constant, computed and factored
+            // once (Multibody's constant bodies); in the cover's own coordinates it would
+            // change with the cover's turn and be rebuilt and factored at every evaluation.
             BodyDescription::new(
                 "cover",
                 "core",
-                JointDescription::new("cover_ball", JointKind::Spherical, [0.0; 3]),
+                JointDescription::new("cover_ball", JointKind::SphericalParentFrame, [0.0; 3]),
                 ball_model.cover_mass_kg,
                 [0.0; 3],
                 diagonal_inertia(vi, vi, vi),

@@ -110,6 +110,14 @@ pub enum JointKind {
     /// Three rotations (a ball joint): `q = quaternion (w, x, y, z)` of the child relative to
     /// the joint frame, `v = angular velocity` in child coordinates.
     Spherical,
+    /// A ball joint like [`Spherical`](Self::Spherical), with `v` the angular velocity of the
+    /// child relative to the parent in *joint-frame* (parent-side) coordinates. The same
+    /// freedoms; the mass matrix differs: for a child whose centre of mass is at the joint and
+    /// whose rotational inertia is isotropic (a uniform spherical shell turning about its
+    /// centre), its kinetic energy `(w_p + v)^T J (w_p + v) / 2` does not depend on `q` in these
+    /// coordinates, so the engine computes and factors that block once (see
+    /// `Multibody::constant_body`).
+    SphericalParentFrame,
     /// No relative motion.
     Fixed,
     /// Six degrees of freedom. `q = (position [m] in the joint frame, quaternion w, x, y, z)`,

@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 use super::flexible::FlexibleTerms;
 use super::forces::{ForceContext, ForceElement, ForceOutput};
 use super::linalg::{
-    ltl_factor, ltl_in_place, ltl_solve_in_place, ltl_solve_l_in_place, ltl_solve_lt_in_place,
+    ltl_factor, ltl_solve_in_place, ltl_solve_l_in_place, ltl_solve_lt_in_place,
     pivoted_cholesky_in_place, pivoted_cholesky_min_norm_solve, pseudo_inverse_solve,
     symmetric_eigen_in_place,
 };
@@ -222,27 +222,9 @@ impl Multibody {
         let n = self.bodies.len();
         let nv = self.nv;
         let m = self.constraint_rows();
-        // The constant blocks of the mass matrix and their factors, once.
-        let mut mass_matrix = DMatrix::zeros(nv, nv);
-        let mut cholesky = DMatrix::zeros(nv, nv);
-        for (b, _) in self
-            .bodies
-            .iter()
-            .zip(&self.constant_body)
-            .filter(|(_, &c)| c)
-        {
-            let block = b.inertia.matrix();
-            let mut factor = DMatrix::from_fn(6, 6, |r, c| block[(r, c)]);
-            // Checked when the model was built.
-            let _ = ltl_in_place(&mut factor, &super::model::FREE_CHAIN);
-            let o = b.v_offset;
-            for r in 0..6 {
-                for c in 0..6 {
-                    mass_matrix[(o + r, o + c)] = block[(r, c)];
-                    cholesky[(o + r, o + c)] = factor[(r, c)];
-                }
-            }
-        }
+        // The constant blocks of the mass matrix and their factors, from the model.
+        let mass_matrix = self.constant_mass.clone();
+        let cholesky = self.constant_factor.clone();
         Scratch {
             kinematics: Kinematics::new(n),
             acceleration: vec![Motion::zero(); n],
@@ -503,6 +485,9 @@ impl Multibody {
             }
         }
         for i in (0..n).rev() {
+            if self.constant_body[i] {
+                continue;
+            }
             if let Some(p) = self.bodies[i].parent {
                 let ic = s.composite[i].transform_to_parent(&s.kinematics.x_parent[i]);
                 s.composite[p] += ic;
@@ -696,6 +681,9 @@ impl Multibody {
             s.composite[i] = self.bodies[i].inertia;
         }
         for i in (0..n).rev() {
+            if self.constant_body[i] {
+                continue;
+            }
             if let Some(p) = self.bodies[i].parent {
                 let ic = s.composite[i].transform_to_parent(&s.kinematics.x_parent[i]);
                 s.composite[p] += ic;
@@ -781,6 +769,41 @@ impl Multibody {
         self.rnea(Some(vdot), scratch);
         scratch.tau -= &scratch.element_forces;
         Ok(&scratch.tau)
+    }
+
+    /// The constant rows of the mass matrix and their factor, once (when the model is built):
+    /// CRBA with nothing skipped at the neutral configuration, then `L^T L` of the constant
+    /// coordinates. A constant block that is not positive definite is left to the
+    /// per-evaluation path (which reports it with the state).
+    pub(crate) fn set_constant_blocks(&mut self) {
+        if !self.constant_body.iter().any(|&c| c) {
+            return;
+        }
+        let flags = std::mem::replace(&mut self.constant_body, vec![false; self.bodies.len()]);
+        let mut s = self.scratch();
+        let state = self.state();
+        self.kinematics(&state, &mut s);
+        self.crba(&mut s);
+        let mut constant_dof = vec![false; self.nv];
+        for (b, _) in self.bodies.iter().zip(&flags).filter(|(_, &c)| c) {
+            constant_dof[b.v_offset..b.v_offset + b.joint.nv()].fill(true);
+        }
+        let variable: Vec<bool> = constant_dof.iter().map(|c| !c).collect();
+        let once = super::linalg::MassTree::new(self.mass_tree.parent.clone(), &variable);
+        let mut factor = DMatrix::zeros(self.nv, self.nv);
+        if ltl_factor(&s.mass_matrix, &mut factor, &once).is_err() {
+            self.mass_tree =
+                super::linalg::MassTree::new(self.mass_tree.parent.clone(), &vec![false; self.nv]);
+            return;
+        }
+        for k in (0..self.nv).filter(|&k| constant_dof[k]) {
+            for j in 0..self.nv {
+                self.constant_mass[(k, j)] = s.mass_matrix[(k, j)];
+                self.constant_mass[(j, k)] = s.mass_matrix[(j, k)];
+                self.constant_factor[(k, j)] = factor[(k, j)];
+            }
+        }
+        self.constant_body = flags;
     }
 
     fn factor_mass_matrix(&self, state: &State, s: &mut Scratch) -> Result<(), MultibodyError> {
@@ -1208,7 +1231,7 @@ impl Multibody {
         for b in &self.bodies {
             let first = match b.joint {
                 JointModel::Free => Some(3),
-                JointModel::Spherical => Some(0),
+                JointModel::Spherical | JointModel::SphericalParentFrame => Some(0),
                 _ => None,
             };
             if let Some(first) = first {
@@ -1328,6 +1351,22 @@ impl Multibody {
                     q[qo + 2] = nq.j;
                     q[qo + 3] = nq.k;
                 }
+                JointModel::SphericalParentFrame => {
+                    // The increment is a joint-frame rotation: it multiplies from the left.
+                    let quat = nalgebra::UnitQuaternion::from_quaternion(
+                        nalgebra::Quaternion::new(q[qo], q[qo + 1], q[qo + 2], q[qo + 3]),
+                    );
+                    let dr = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(
+                        delta[vo],
+                        delta[vo + 1],
+                        delta[vo + 2],
+                    ));
+                    let nq = dr * quat;
+                    q[qo] = nq.w;
+                    q[qo + 1] = nq.i;
+                    q[qo + 2] = nq.j;
+                    q[qo + 3] = nq.k;
+                }
                 _ => {
                     for k in 0..b.joint.nv() {
                         q[qo + k] += delta[vo + k];
@@ -1366,6 +1405,15 @@ impl Multibody {
                     qdot[qo + 1] = 0.5 * (w * ox + y * oz - z * oy);
                     qdot[qo + 2] = 0.5 * (w * oy + z * ox - x * oz);
                     qdot[qo + 3] = 0.5 * (w * oz + x * oy - y * ox);
+                }
+                JointModel::SphericalParentFrame => {
+                    // q' = (0, w_joint) (x) q / 2
+                    let (w, x, y, z) = (q[qo], q[qo + 1], q[qo + 2], q[qo + 3]);
+                    let (ox, oy, oz) = (v[vo], v[vo + 1], v[vo + 2]);
+                    qdot[qo] = 0.5 * (-x * ox - y * oy - z * oz);
+                    qdot[qo + 1] = 0.5 * (w * ox - y * oz + z * oy);
+                    qdot[qo + 2] = 0.5 * (w * oy - z * ox + x * oz);
+                    qdot[qo + 3] = 0.5 * (w * oz - x * oy + y * ox);
                 }
                 _ => {
                     let n = b.joint.nv();

@@ -152,7 +152,7 @@ pub fn to_urdf(model: &Multibody, robot_name: &str) -> Result<String, MultibodyE
                 joint(&b.joint_name, "fixed", &parent, &b.name, &o, None)
             }
             JointModel::Free => joint(&b.joint_name, "floating", &parent, &b.name, &origin, None),
-            JointModel::Spherical => {
+            JointModel::Spherical | JointModel::SphericalParentFrame => {
                 // URDF has no ball joint: three continuous joints about x, y, z through two
                 // massless links (the same freedoms; URDF's coordinates are the angles).
                 let _ = writeln!(
@@ -322,7 +322,7 @@ fn write_mjcf_body(model: &Multibody, i: usize, depth: usize, s: &mut String) {
         JointModel::Free => {
             let _ = writeln!(s, "{pad}  <freejoint name=\"{}\"/>", b.joint_name);
         }
-        JointModel::Spherical => {
+        JointModel::Spherical | JointModel::SphericalParentFrame => {
             let _ = writeln!(s, "{pad}  <joint name=\"{}\" type=\"ball\"/>", b.joint_name);
         }
         JointModel::Fixed | JointModel::Prescribed(_) => {}

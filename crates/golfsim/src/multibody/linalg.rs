@@ -77,8 +77,8 @@ pub const NO_PARENT: usize = usize::MAX;
 /// above `k` in the tree (`NO_PARENT` at a root), `parent[k] < k`. `M[i][j]` can be non-zero
 /// only where one of `i`, `j` is an ancestor of the other (Featherstone, *Rigid Body Dynamics
 /// Algorithms*, 2008, section 6.5: branch-induced sparsity). Coordinates marked constant belong
-/// to a block of `M` that never changes (a free rigid body with nothing attached: its block is
-/// its spatial inertia in its own frame); their factor is computed once.
+/// to a block of `M` that never changes (a free rigid body with at most rotation-invariant
+/// leaves attached, see the model's constant bodies); their factor is computed once.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MassTree {
     /// The coordinate above each coordinate.
@@ -122,8 +122,8 @@ pub fn ltl_factor(m: &DMatrix<f64>, l: &mut DMatrix<f64>, tree: &MassTree) -> Re
     ltl_factor_coordinates(h, ld, parent, &tree.variable_desc)
 }
 
-/// Factor `M = L^T L` in place on all coordinates of `tree` (the dense-block reference and the
-/// one-time factor of the constant blocks).
+/// Factor `M = L^T L` in place on all coordinates of `tree` (the tests' reference).
+#[cfg(test)]
 pub fn ltl_in_place(a: &mut DMatrix<f64>, parent: &[usize]) -> Result<(), usize> {
     let ld = a.nrows();
     let order: Vec<usize> = (0..parent.len()).rev().collect();

@@ -36,8 +36,12 @@ pub enum JointModel {
     },
     /// Rigid connection.
     Fixed,
-    /// Three rotations with a quaternion (a ball joint).
+    /// Three rotations with a quaternion (a ball joint), angular velocity in child
+    /// coordinates.
     Spherical,
+    /// Three rotations with a quaternion, angular velocity in joint-frame (parent-side)
+    /// coordinates ([`JointKind::SphericalParentFrame`](super::JointKind::SphericalParentFrame)).
+    SphericalParentFrame,
     /// Six degrees of freedom with a quaternion.
     Free,
     /// A pose given as a function of time.
@@ -50,7 +54,7 @@ impl JointModel {
         match self {
             JointModel::Revolute { .. } | JointModel::Prismatic { .. } => 1,
             JointModel::Universal { .. } => 2,
-            JointModel::Spherical => 4,
+            JointModel::Spherical | JointModel::SphericalParentFrame => 4,
             JointModel::Fixed | JointModel::Prescribed(_) => 0,
             JointModel::Free => 7,
         }
@@ -59,7 +63,7 @@ impl JointModel {
     pub fn nv(&self) -> usize {
         match self {
             JointModel::Free => 6,
-            JointModel::Spherical => 3,
+            JointModel::Spherical | JointModel::SphericalParentFrame => 3,
             _ => self.nq(),
         }
     }
@@ -134,6 +138,17 @@ impl JointModel {
                 }
                 velocity = Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::zeros());
             }
+            JointModel::SphericalParentFrame => {
+                // Child coordinates of the joint-frame axes: the columns of R^T, so the child's
+                // relative angular velocity is R^T v. Its apparent derivative in the child,
+                // d(R^T)/dt v = -w_c x (R^T v) = -w_c x w_c, is zero: no velocity-product term.
+                let rt = quaternion_matrix(q[0], q[1], q[2], q[3]).transpose();
+                transform.rotation = rt;
+                for (k, col) in subspace.iter_mut().take(3).enumerate() {
+                    *col = Motion::new(rt.column(k).into_owned(), Vector3::zeros());
+                }
+                velocity = Motion::new(rt * Vector3::new(v[0], v[1], v[2]), Vector3::zeros());
+            }
             JointModel::Free => {
                 let r = quaternion_matrix(q[3], q[4], q[5], q[6]);
                 transform = Transform::from_pose(&r, &Vector3::new(q[0], q[1], q[2]));
@@ -165,9 +180,6 @@ impl JointModel {
         (transform, velocity, bias)
     }
 }
-
-/// The parent array of a free joint's six coordinates alone.
-pub(crate) const FREE_CHAIN: [usize; 6] = [super::linalg::NO_PARENT, 0, 1, 2, 3, 4];
 
 /// A compiled body with its parent joint.
 #[derive(Clone, Debug)]
@@ -232,10 +244,13 @@ pub struct Multibody {
     pub(crate) dof_body: Vec<usize>,
     /// The sparsity of the mass matrix and its constant coordinates.
     pub(crate) mass_tree: super::linalg::MassTree,
-    /// For each body, whether it is a free rigid body hanging from the world with nothing
-    /// attached: its block of the mass matrix is its spatial inertia in its own frame, constant,
-    /// and its factor is computed once (in [`Multibody::scratch`]).
+    /// For each body, whether its rows of the mass matrix never change ([`constant_bodies`]):
+    /// CRBA skips them and their factor is computed once, when the model is built.
     pub(crate) constant_body: Vec<bool>,
+    /// The mass matrix's constant entries (zero elsewhere), `nv x nv`.
+    pub(crate) constant_mass: nalgebra::DMatrix<f64>,
+    /// Their `L^T L` factor (zero elsewhere), `nv x nv`.
+    pub(crate) constant_factor: nalgebra::DMatrix<f64>,
     /// For each body, whether its joint placement is the identity (the joint transform is
     /// then the body's transform from its parent, no composition).
     pub(crate) placement_identity: Vec<bool>,
@@ -441,6 +456,7 @@ impl Multibody {
                 }
                 JointKind::Fixed => JointModel::Fixed,
                 JointKind::Spherical => JointModel::Spherical,
+                JointKind::SphericalParentFrame => JointModel::SphericalParentFrame,
                 JointKind::Free => JointModel::Free,
                 JointKind::Prescribed { motion } => match motion {
                     PrescribedMotion::Spline(s) => JointModel::Prescribed(Arc::new(
@@ -580,20 +596,7 @@ impl Multibody {
                 dof_parent[b.v_offset + k] = b.v_offset + k - 1;
             }
         }
-        let constant_body: Vec<bool> = (0..bodies.len())
-            .map(|i| {
-                let b = &bodies[i];
-                b.parent.is_none()
-                    && matches!(b.joint, JointModel::Free)
-                    && b.flexible.is_none()
-                    && !bodies.iter().any(|o| o.parent == Some(i))
-                    && super::linalg::ltl_in_place(
-                        &mut nalgebra::DMatrix::from_fn(6, 6, |r, c| b.inertia.matrix()[(r, c)]),
-                        &FREE_CHAIN,
-                    )
-                    .is_ok()
-            })
-            .collect();
+        let constant_body = constant_bodies(&bodies);
         let placement_identity = bodies
             .iter()
             .map(|b| b.placement == Transform::identity())
@@ -601,7 +604,7 @@ impl Multibody {
         let mut constant_dof = vec![false; nv];
         for (b, &c) in bodies.iter().zip(&constant_body) {
             if c {
-                constant_dof[b.v_offset..b.v_offset + 6].fill(true);
+                constant_dof[b.v_offset..b.v_offset + b.joint.nv()].fill(true);
             }
         }
         let mut model = Multibody {
@@ -615,10 +618,13 @@ impl Multibody {
             dof_body,
             mass_tree: super::linalg::MassTree::new(dof_parent, &constant_dof),
             constant_body,
+            constant_mass: nalgebra::DMatrix::zeros(nv, nv),
+            constant_factor: nalgebra::DMatrix::zeros(nv, nv),
             placement_identity,
             flexible: flexible_bodies,
             description: description.clone(),
         };
+        model.set_constant_blocks();
         for (k, e) in description.force_elements.iter().enumerate() {
             let element: Arc<dyn ForceElement> = match e {
                 ForceElementDescription::LinearSpringDamper {
@@ -831,7 +837,7 @@ impl Multibody {
         for b in &self.bodies {
             match b.joint {
                 JointModel::Free => q[b.q_offset + 3] = 1.0,
-                JointModel::Spherical => q[b.q_offset] = 1.0,
+                JointModel::Spherical | JointModel::SphericalParentFrame => q[b.q_offset] = 1.0,
                 _ => {}
             }
         }
@@ -872,9 +878,61 @@ impl Multibody {
     }
 }
 
+/// Which bodies have constant rows of the mass matrix: a rigid body on a free joint from the
+/// world whose children, if any, are all *rotation-invariant leaves*, and those leaves. A
+/// rotation-invariant leaf has no children, is rigid, turns on a
+/// [`SphericalParentFrame`](JointModel::SphericalParentFrame) joint, has its centre of mass at
+/// its origin (the joint centre) and an isotropic rotational inertia (exactly `j 1`: a uniform
+/// spherical shell or sphere). In the free body's own coordinates its block is then constant
+/// whatever the configuration: the free body's is its spatial inertia in its own frame plus
+/// each leaf's, which turning about its centre of mass leaves unchanged, and a leaf's coupling
+/// to it and its own block are `j 1` in joint-frame coordinates. (With child-frame
+/// coordinates, [`Spherical`](JointModel::Spherical), the coupling is `j R` and changes.)
+fn constant_bodies(bodies: &[Body]) -> Vec<bool> {
+    let children = |i: usize| {
+        bodies
+            .iter()
+            .enumerate()
+            .filter(move |(_, o)| o.parent == Some(i))
+    };
+    let invariant_leaf = |c: usize| {
+        let b = &bodies[c];
+        let j = &b.inertia.rotational;
+        matches!(b.joint, JointModel::SphericalParentFrame)
+            && b.flexible.is_none()
+            && children(c).next().is_none()
+            && b.inertia.first_moment == Vector3::zeros()
+            && (0..3).all(|r| {
+                (0..3).all(|k| {
+                    if r == k {
+                        j[(r, k)] == j[(0, 0)]
+                    } else {
+                        j[(r, k)] == 0.0
+                    }
+                })
+            })
+    };
+    let root = |i: usize| {
+        let b = &bodies[i];
+        b.parent.is_none()
+            && matches!(b.joint, JointModel::Free)
+            && b.flexible.is_none()
+            && children(i).all(|(c, _)| invariant_leaf(c))
+    };
+    (0..bodies.len())
+        .map(|i| match bodies[i].parent {
+            None => root(i),
+            Some(p) => root(p),
+        })
+        .collect()
+}
+
 impl JointModel {
     fn kind_is_free(&self) -> bool {
-        matches!(self, JointModel::Free | JointModel::Spherical)
+        matches!(
+            self,
+            JointModel::Free | JointModel::Spherical | JointModel::SphericalParentFrame
+        )
     }
 }
 

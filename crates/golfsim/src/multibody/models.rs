@@ -294,8 +294,8 @@ fn rod_inertia_x(m: f64, l: f64) -> [[f64; 3]; 3] {
 }
 
 /// A random tree of `n` bodies mixing every joint kind except prescribed (revolute,
-/// prismatic, universal, spherical, free, fixed), with random placements and full random
-/// inertia tensors.
+/// prismatic, universal, spherical in child and in parent-frame coordinates, free, fixed),
+/// with random placements and full random inertia tensors.
 pub fn random_tree(n: usize, seed: u64) -> MultibodyDescription {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut bodies = Vec::with_capacity(n);
@@ -310,7 +310,7 @@ pub fn random_tree(n: usize, seed: u64) -> MultibodyDescription {
             rng.gen_range(-1.0..1.0),
             rng.gen_range(-1.0..1.0),
         ];
-        let kind = match (i, rng.gen_range(0..6)) {
+        let kind = match (i, rng.gen_range(0..7)) {
             (0, _) | (_, 0) => JointKind::Free,
             (_, 1) => JointKind::Prismatic { axis },
             (_, 2) => JointKind::Universal {
@@ -319,6 +319,7 @@ pub fn random_tree(n: usize, seed: u64) -> MultibodyDescription {
             },
             (_, 3) => JointKind::Fixed,
             (_, 4) => JointKind::Revolute { axis },
+            (_, 5) => JointKind::SphericalParentFrame,
             _ => JointKind::Spherical,
         };
         let mut quat = [0.0; 4];
@@ -379,7 +380,8 @@ pub fn random_state(model: &Multibody, rng: &mut impl Rng) -> State {
     for b in model.bodies() {
         let quaternion = match b.joint {
             super::model::JointModel::Free => Some(3),
-            super::model::JointModel::Spherical => Some(0),
+            super::model::JointModel::Spherical
+            | super::model::JointModel::SphericalParentFrame => Some(0),
             _ => None,
         };
         if let Some(first) = quaternion {

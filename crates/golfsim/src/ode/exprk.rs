@@ -61,7 +61,7 @@
 //! Dormand-Prince. Dense output: the cubic Hermite interpolant on `(y, f)` at both ends of
 //! the step.
 
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::rosenbrock::fill_hermite;
 use super::{
@@ -274,8 +274,8 @@ impl Factors {
     }
 
     /// `Q x` on the block (zero beyond the rank).
-    fn q_times(&self, x: &[f64]) -> [f64; MAX_RANK] {
-        let mut out = [0.0; MAX_RANK];
+    fn q_times(&self, x: &[f64]) -> Vector3<f64> {
+        let mut out = Vector3::zeros();
         let xb = &x[self.offset..self.offset + self.len];
         for (k, o) in out.iter_mut().enumerate().take(self.rank) {
             let qk = &self.q[k * self.len..(k + 1) * self.len];
@@ -284,19 +284,8 @@ impl Factors {
         out
     }
 
-    /// `out += w * g(c h L) x`.
-    fn add_apply(&self, g: &OpFn, w: f64, x: &[f64], out: &mut [f64]) {
-        for (o, xi) in out.iter_mut().zip(x) {
-            *o += w * g.g0 * xi;
-        }
-        if self.rank == 0 {
-            return;
-        }
-        let qx = self.q_times(x);
-        let mut z = [0.0; MAX_RANK];
-        for (i, zi) in z.iter_mut().enumerate().take(self.rank) {
-            *zi = w * (0..self.rank).map(|j| g.c[(i, j)] * qx[j]).sum::<f64>();
-        }
+    /// `out += P z` (on the block).
+    fn add_p_times(&self, z: &Vector3<f64>, out: &mut [f64]) {
         let ob = &mut out[self.offset..self.offset + self.len];
         for (k, zk) in z.iter().enumerate().take(self.rank) {
             let pk = &self.p[k * self.len..(k + 1) * self.len];
@@ -305,38 +294,76 @@ impl Factors {
             }
         }
     }
+}
 
-    /// `out = L x` (zero outside the block).
-    fn apply_l(&self, x: &[f64], out: &mut [f64]) {
-        out.fill(0.0);
-        if self.rank == 0 {
-            return;
+/// A vector of the step (an evaluation's `f_n` or `D_i`, a stage increment) with its image
+/// `Q x` in the rank space, so that every operator function applies in `r x r` arithmetic:
+/// `g(c h L) x = g0 x + P C (Q x)`.
+#[derive(Clone, Copy)]
+struct Term<'a> {
+    x: &'a [f64],
+    qx: Vector3<f64>,
+}
+
+impl<'a> Term<'a> {
+    fn new(x: &'a [f64], qx: Vector3<f64>) -> Self {
+        Self { x, qx }
+    }
+}
+
+/// `out = sum_i w_i g_i(c_i h L) x_i` for the terms `(w_i, g_i, x_i)`; returns `Q out`
+/// (`sum_i w_i (g0_i Q x_i + Q P C_i Q x_i)`), from which `L out = P (Q out)` needs no pass
+/// over `out`.
+fn combine_into(fac: &Factors, terms: &[(f64, &OpFn, Term<'_>)], out: &mut [f64]) -> Vector3<f64> {
+    let mut z = Vector3::zeros();
+    let mut q_out = Vector3::zeros();
+    for (w, g, t) in terms {
+        z += g.c * t.qx * *w;
+        q_out += t.qx * (w * g.g0);
+    }
+    match terms {
+        [(w0, g0, t0)] => {
+            let a0 = w0 * g0.g0;
+            for (o, x0) in out.iter_mut().zip(t0.x) {
+                *o = a0 * x0;
+            }
         }
-        let qx = self.q_times(x);
-        let ob = &mut out[self.offset..self.offset + self.len];
-        for (k, qk) in qx.iter().enumerate().take(self.rank) {
-            let pk = &self.p[k * self.len..(k + 1) * self.len];
-            for (o, p) in ob.iter_mut().zip(pk) {
-                *o += qk * p;
+        [(w0, g0, t0), (w1, g1, t1)] => {
+            let (a0, a1) = (w0 * g0.g0, w1 * g1.g0);
+            for ((o, x0), x1) in out.iter_mut().zip(t0.x).zip(t1.x) {
+                *o = a0 * x0 + a1 * x1;
+            }
+        }
+        _ => {
+            out.fill(0.0);
+            for (w, g, t) in terms {
+                let a = w * g.g0;
+                for (o, x) in out.iter_mut().zip(t.x) {
+                    *o += a * x;
+                }
             }
         }
     }
+    fac.add_p_times(&z, out);
+    q_out + fac.qp * z
 }
 
 /// Stage storage of one step.
 struct Stages {
     /// `D_2 .. D_6` at indices 2 to 6 (0 and 1 unused).
     d: [Vec<f64>; 7],
+    /// `Q D_i` (index 2 to 6) and `Q f_n` (index 0).
+    qd: [Vector3<f64>; 7],
     /// The stage increments `U_i - y_n` (index 2 to 6) and the step's at index 1.
     delta: [Vec<f64>; 7],
-    /// `L (U_i - y_n)`.
-    lu: Vec<f64>,
-    /// `D_2 + D_3`, then the combination of the error estimate.
+    /// `D_2 + D_3`, then the combinations of the error estimate.
     sum: Vec<f64>,
+    sum2: Vec<f64>,
     err: Vec<f64>,
 }
 
-/// `D_i = f(U_i) - L (U_i - y_n) - f_n` at stage `i` (node `c`) from its increment.
+/// `D_i = f(U_i) - L (U_i - y_n) - f_n` at stage `i` (node `c`) from its increment and the
+/// increment's `Q delta_i`; also `Q D_i`.
 #[allow(clippy::too_many_arguments)]
 fn stage<S: OdeSystem + ?Sized>(
     system: &mut S,
@@ -345,6 +372,7 @@ fn stage<S: OdeSystem + ?Sized>(
     st: &mut Stages,
     fac: &Factors,
     i: usize,
+    q_delta: Vector3<f64>,
     stats: &mut SolverStats,
 ) {
     let delta = &st.delta[i];
@@ -353,10 +381,12 @@ fn stage<S: OdeSystem + ?Sized>(
     }
     system.rhs(t, &w.y_stage, &mut st.d[i]);
     stats.rhs_evaluations += 1;
-    fac.apply_l(delta, &mut st.lu);
-    for ((d, lu), f) in st.d[i].iter_mut().zip(&st.lu).zip(&w.k[0]) {
-        *d -= lu + f;
+    let d = &mut st.d[i];
+    for (d, f) in d.iter_mut().zip(&w.k[0]) {
+        *d -= f;
     }
+    fac.add_p_times(&(-q_delta), d);
+    st.qd[i] = fac.q_times(d);
 }
 
 /// One attempted step from `(t, w.y)` with `w.k[0] = f(t, y)`: the new state into
@@ -364,7 +394,7 @@ fn stage<S: OdeSystem + ?Sized>(
 #[allow(clippy::too_many_arguments)]
 fn attempt<S: OdeSystem + ?Sized>(
     system: &mut S,
-    t: f64,
+    t0: f64,
     h: f64,
     w: &mut Work,
     st: &mut Stages,
@@ -374,58 +404,95 @@ fn attempt<S: OdeSystem + ?Sized>(
 ) -> f64 {
     let n = w.n;
     let co = Coefficients::new(h, &fac.qp);
-    let f_n = &w.k[0];
+    st.qd[0] = fac.q_times(&w.k[0]);
+    let f_n = Term::new(&w.k[0], st.qd[0]);
     // U_2 (its increment is also the first term of U_3 and U_5).
-    st.delta[2].fill(0.0);
-    fac.add_apply(&co.phi1_half, 0.5 * h, f_n, &mut st.delta[2]);
-    stage(system, t + 0.5 * h, w, st, fac, 2, stats);
-    // U_3.
+    let q2 = combine_into(fac, &[(0.5 * h, &co.phi1_half, f_n)], &mut st.delta[2]);
+    stage(system, t0 + 0.5 * h, w, st, fac, 2, q2, stats);
+    // U_3 = U_2 + h phi_{2,1/2} D_2.
     let (head, tail) = st.delta.split_at_mut(3);
-    tail[0].copy_from_slice(&head[2]);
-    fac.add_apply(&co.phi2_half, h, &st.d[2], &mut st.delta[3]);
-    stage(system, t + 0.5 * h, w, st, fac, 3, stats);
+    let q3 = combine_into(
+        fac,
+        &[
+            (1.0, &IDENTITY, Term::new(&head[2], q2)),
+            (h, &co.phi2_half, Term::new(&st.d[2], st.qd[2])),
+        ],
+        &mut tail[0],
+    );
+    stage(system, t0 + 0.5 * h, w, st, fac, 3, q3, stats);
     // U_4.
     for r in 0..n {
         st.sum[r] = st.d[2][r] + st.d[3][r];
     }
-    st.delta[4].fill(0.0);
-    fac.add_apply(&co.phi1, h, &w.k[0], &mut st.delta[4]);
-    fac.add_apply(&co.phi2, h, &st.sum, &mut st.delta[4]);
-    stage(system, t + h, w, st, fac, 4, stats);
+    let q_sum = st.qd[2] + st.qd[3];
+    let f_n = Term::new(&w.k[0], st.qd[0]);
+    let q4 = combine_into(
+        fac,
+        &[(h, &co.phi1, f_n), (h, &co.phi2, Term::new(&st.sum, q_sum))],
+        &mut st.delta[4],
+    );
+    stage(system, t0 + h, w, st, fac, 4, q4, stats);
     // U_5.
     let (head, tail) = st.delta.split_at_mut(5);
-    tail[0].copy_from_slice(&head[2]);
-    fac.add_apply(&co.a52, h, &st.sum, &mut st.delta[5]);
-    fac.add_apply(&co.a54, h, &st.d[4], &mut st.delta[5]);
-    stage(system, t + 0.5 * h, w, st, fac, 5, stats);
+    let q5 = combine_into(
+        fac,
+        &[
+            (1.0, &IDENTITY, Term::new(&head[2], q2)),
+            (h, &co.a52, Term::new(&st.sum, q_sum)),
+            (h, &co.a54, Term::new(&st.d[4], st.qd[4])),
+        ],
+        &mut tail[0],
+    );
+    stage(system, t0 + 0.5 * h, w, st, fac, 5, q5, stats);
     // The new state and the error estimate.
-    let step = &mut st.delta[1];
-    step.fill(0.0);
-    fac.add_apply(&co.phi1, h, &w.k[0], step);
-    fac.add_apply(&co.b4, h, &st.d[4], step);
-    fac.add_apply(&co.b5, h, &st.d[5], step);
-    for ((y_new, y), dy) in w.y_new.iter_mut().zip(&w.y).zip(step.iter()) {
+    let f_n = Term::new(&w.k[0], st.qd[0]);
+    combine_into(
+        fac,
+        &[
+            (h, &co.phi1, f_n),
+            (h, &co.b4, Term::new(&st.d[4], st.qd[4])),
+            (h, &co.b5, Term::new(&st.d[5], st.qd[5])),
+        ],
+        &mut st.delta[1],
+    );
+    for ((y_new, y), dy) in w.y_new.iter_mut().zip(&w.y).zip(&st.delta[1]) {
         *y_new = y + dy;
     }
     // U_6 at c = 1/4, for the error estimate only.
-    st.delta[6].fill(0.0);
-    fac.add_apply(&co.phi1_quarter, 0.25 * h, &w.k[0], &mut st.delta[6]);
-    fac.add_apply(&co.phi2_quarter, 0.0625 * h, &st.sum, &mut st.delta[6]);
-    stage(system, t + 0.25 * h, w, st, fac, 6, stats);
-    st.err.fill(0.0);
+    let q6 = combine_into(
+        fac,
+        &[
+            (0.25 * h, &co.phi1_quarter, f_n),
+            (0.0625 * h, &co.phi2_quarter, Term::new(&st.sum, q_sum)),
+        ],
+        &mut st.delta[6],
+    );
+    stage(system, t0 + 0.25 * h, w, st, fac, 6, q6, stats);
     for r in 0..n {
         st.sum[r] = -2.0 / 3.0 * st.d[4][r] + 4.0 * st.d[5][r] - 16.0 / 3.0 * st.d[6][r];
+        st.sum2[r] = 2.0 * st.d[5][r] - st.d[2][r] - st.d[3][r];
     }
-    fac.add_apply(&co.gamma, h, &st.sum, &mut st.err);
-    for r in 0..n {
-        st.sum[r] = 2.0 * st.d[5][r] - st.d[2][r] - st.d[3][r];
-    }
-    fac.add_apply(&co.phi2, h, &st.sum, &mut st.err);
+    let q_s1 = st.qd[4] * (-2.0 / 3.0) + st.qd[5] * 4.0 - st.qd[6] * (16.0 / 3.0);
+    let q_s2 = st.qd[5] * 2.0 - st.qd[2] - st.qd[3];
+    combine_into(
+        fac,
+        &[
+            (h, &co.gamma, Term::new(&st.sum, q_s1)),
+            (h, &co.phi2, Term::new(&st.sum2, q_s2)),
+        ],
+        &mut st.err,
+    );
     if !all_finite(&w.y_new) {
         return f64::NAN;
     }
     error_norm(&st.err, &w.y, &w.y_new, options)
 }
+
+/// The identity as an operator function (`g0 = 1`, no low-rank part).
+const IDENTITY: OpFn = OpFn {
+    g0: 1.0,
+    c: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+};
 
 /// The exponential Runge-Kutta counterpart of [`super::integrate`] (arguments already
 /// validated).
@@ -440,9 +507,10 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     let n_events = system.event_count();
     let mut st = Stages {
         d: std::array::from_fn(|_| vec![0.0; n]),
+        qd: [Vector3::zeros(); 7],
         delta: std::array::from_fn(|_| vec![0.0; n]),
-        lu: vec![0.0; n],
         sum: vec![0.0; n],
+        sum2: vec![0.0; n],
         err: vec![0.0; n],
     };
     let mut fac = Factors::new(n);
