@@ -6,8 +6,9 @@ use std::sync::Arc;
 
 use golfsim::multibody::models::{self, DoublePendulum};
 use golfsim::multibody::{
-    BodyDescription, ForceElement, Inputs, JointDescription, JointKind, JointTorque, Multibody,
-    MultibodyDescription, PoseSplineDescription, PrescribedMotion, State, WORLD,
+    BodyDescription, ForceContext, ForceElement, ForceOutput, Inputs, JointDescription, JointKind,
+    JointTorque, Multibody, MultibodyDescription, PoseSplineDescription, PrescribedMotion, State,
+    WORLD,
 };
 use nalgebra::{DMatrix, DVector, Vector3};
 use rand::{Rng, SeedableRng};
@@ -683,4 +684,50 @@ fn constant_mass_matrix_rows_of_a_shell_on_a_free_core_equal_the_general_crba_1e
             first = Some(block);
         }
     }
+}
+
+/// A force element that pushes body 0 along x with `gain * t` and reports `(gain, gain * t)`.
+struct Reporting {
+    gain: f64,
+}
+
+impl ForceElement for Reporting {
+    fn apply(&self, c: &ForceContext, out: &mut ForceOutput) {
+        out.add_point_force(
+            Some(0),
+            &Vector3::zeros(),
+            &Vector3::new(self.gain * c.t, 0.0, 0.0),
+        );
+        out.reports[0] = self.gain;
+        out.reports[1] = self.gain * c.t;
+    }
+    fn report_count(&self) -> usize {
+        2
+    }
+}
+
+#[test]
+fn force_element_reports_are_laid_out_model_elements_first_then_the_extra_ones() {
+    let mut model = Multibody::new(&models::chain(3)).unwrap();
+    model.add_force_element(Arc::new(Reporting { gain: 1.0 }));
+    let torque = JointTorque::new(&model, "joint1", 0, Box::new(|_t, _q, _v| 0.0)).unwrap();
+    model.add_force_element(Arc::new(torque));
+    model.add_force_element(Arc::new(Reporting { gain: 2.0 }));
+    assert_eq!(model.report_offset(0), 0);
+    assert_eq!(model.report_offset(2), 2, "a joint torque reports nothing");
+    let extra: Vec<Box<dyn ForceElement>> = vec![Box::new(Reporting { gain: 5.0 })];
+    let mut s = model.scratch();
+    let mut st = model.state();
+    st.t = 0.5;
+    let inputs = Inputs {
+        joint_forces: None,
+        elements: &extra,
+    };
+    model.forward_dynamics(&st, &inputs, &mut s).unwrap();
+    assert_eq!(s.element_reports(), &[1.0, 0.5, 2.0, 1.0, 5.0, 2.5]);
+    // Without the extra element the slots shrink and are rewritten.
+    model
+        .forward_dynamics(&st, &Inputs::default(), &mut s)
+        .unwrap();
+    assert_eq!(s.element_reports(), &[1.0, 0.5, 2.0, 1.0]);
 }

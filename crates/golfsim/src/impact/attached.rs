@@ -28,6 +28,7 @@ use super::contact::contact_force_velocity_jacobian;
 use super::freebody::{
     ball_state, head_state, CoverCoreSpring, EnergyBalance, FaceBallContact, ImpactBodies,
     ImpactError, ImpactOutcome, ImpactRecording, ImpactSample, ImpactSolverParams,
+    CONTACT_REPORT_FRICTION_W, CONTACT_REPORT_HYSTERESIS_W, CONTACT_REPORT_NORMAL_N,
 };
 use super::{ContactModel, ContactParams, TwoLayerBall};
 use crate::ball::BallParams;
@@ -112,6 +113,8 @@ pub struct AttachedImpact {
     /// The flexible bodies' elastic damping for the Rosenbrock-W solver
     /// ([`Multibody::elastic_damping`], `nv x nv`); `None` for a rigid host.
     elastic_damping: Option<DMatrix<f64>>,
+    /// Where the contact element's reports start (`Scratch::element_reports`).
+    contact_report: usize,
 }
 
 impl std::fmt::Debug for AttachedImpact {
@@ -133,6 +136,9 @@ impl ForceElement for Shared {
     }
     fn potential_energy(&self, context: &ForceContext) -> f64 {
         self.0.potential_energy(context)
+    }
+    fn report_count(&self) -> usize {
+        self.0.report_count()
     }
 }
 
@@ -271,6 +277,7 @@ impl AttachedImpact {
             core: bodies.core,
             cover: bodies.cover,
         };
+        let contact_report = multibody.report_offset(multibody.force_element_count());
         multibody.add_force_element(Arc::new(element.clone()));
         multibody.add_force_element(Arc::new(spring.clone()));
         let elastic_damping = multibody.elastic_damping();
@@ -286,6 +293,7 @@ impl AttachedImpact {
             host_nv: host_model_nq.1,
             multibody,
             elastic_damping,
+            contact_report,
         })
     }
 
@@ -881,20 +889,14 @@ impl OdeSystem for ImpactSystem<'_> {
         self.rhs_t = t;
         self.rhs_y.copy_from_slice(&y[..n]);
         self.rhs_valid = self.inner.error().is_none();
-        let k = &self.inner.scratch().kinematics;
-        let (h, f, fn_) = match self.impact.element.evaluate(k) {
-            Some(e) => (
-                e.hysteresis_power_w,
-                e.friction_power_w,
-                e.force.normal_force_n,
-            ),
-            None => (0.0, 0.0, 0.0),
-        };
-        let c = self.impact.spring.damping_power_w(k);
-        dydt[n] = h;
-        dydt[n + 1] = f;
-        dydt[n + 2] = c;
-        dydt[n + 3] = fn_;
+        let scratch = self.inner.scratch();
+        // The contact element's own numbers of this evaluation (its reports), not a second
+        // evaluation of the contact.
+        let r = &scratch.element_reports()[self.impact.contact_report..];
+        dydt[n] = r[CONTACT_REPORT_HYSTERESIS_W];
+        dydt[n + 1] = r[CONTACT_REPORT_FRICTION_W];
+        dydt[n + 2] = self.impact.spring.damping_power_w(&scratch.kinematics);
+        dydt[n + 3] = r[CONTACT_REPORT_NORMAL_N];
     }
 
     fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {

@@ -308,9 +308,24 @@ impl ForceElement for FaceBallContact {
             let p = w.kinematics.geometry.point_W;
             out.add_point_force(Some(self.bodies.cover), &p, &f);
             out.add_point_force(Some(self.bodies.head), &p, &(-f));
+            out.reports[CONTACT_REPORT_HYSTERESIS_W] = w.hysteresis_power_w;
+            out.reports[CONTACT_REPORT_FRICTION_W] = w.friction_power_w;
+            out.reports[CONTACT_REPORT_NORMAL_N] = w.force.normal_force_n;
         }
     }
+    /// The hysteresis and friction powers and the normal force (zero apart), for the
+    /// impact's dissipation and impulse quadratures.
+    fn report_count(&self) -> usize {
+        3
+    }
 }
+
+/// Report slot of [`FaceBallContact`]: the hysteresis term's power [W].
+pub const CONTACT_REPORT_HYSTERESIS_W: usize = 0;
+/// Report slot of [`FaceBallContact`]: the friction's power [W].
+pub const CONTACT_REPORT_FRICTION_W: usize = 1;
+/// Report slot of [`FaceBallContact`]: the normal force [N].
+pub const CONTACT_REPORT_NORMAL_N: usize = 2;
 
 /// The cover-core rotational spring-damper as a multibody force element.
 #[derive(Clone, Debug)]

@@ -120,6 +120,9 @@ pub struct Inputs<'a> {
 pub struct Scratch {
     /// Body kinematics of the last evaluation.
     pub kinematics: Kinematics,
+    /// The force elements' reports of the last evaluation ([`ForceOutput::reports`]): the
+    /// model's elements in order, then the call's extra elements.
+    element_reports: Vec<f64>,
     acceleration: Vec<Motion>,
     body_force: Vec<Force>,
     external_world: Vec<Force>,
@@ -233,6 +236,7 @@ impl Multibody {
             has_external: false,
             composite: vec![Inertia::zero(); n],
             element_forces: DVector::zeros(nv),
+            element_reports: Vec::new(),
             mass_matrix,
             cholesky,
             bias_forces: DVector::zeros(nv),
@@ -374,15 +378,27 @@ impl Multibody {
             v: state.v.as_slice(),
             kinematics: &s.kinematics,
         };
-        let mut out = ForceOutput {
-            generalized: &mut s.element_forces,
-            body_forces_world: &mut s.external_world,
-        };
-        for e in &self.elements {
-            e.apply(&ctx, &mut out);
+        let counts = self.elements.iter().map(|e| e.report_count());
+        let total: usize = counts.chain(extra.iter().map(|e| e.report_count())).sum();
+        if s.element_reports.len() != total {
+            s.element_reports.resize(total, 0.0);
         }
-        for e in extra {
+        s.element_reports.fill(0.0);
+        let mut offset = 0;
+        let all = self
+            .elements
+            .iter()
+            .map(|e| e.as_ref())
+            .chain(extra.iter().map(|e| e.as_ref()));
+        for e in all {
+            let n = e.report_count();
+            let mut out = ForceOutput {
+                generalized: &mut s.element_forces,
+                body_forces_world: &mut s.external_world,
+                reports: &mut s.element_reports[offset..offset + n],
+            };
             e.apply(&ctx, &mut out);
+            offset += n;
         }
     }
 
@@ -1497,6 +1513,12 @@ impl Scratch {
     /// force [N] on `body_a` at its point (pseudo-inverse, minimum norm for redundant rows).
     pub fn multipliers(&self) -> &DVector<f64> {
         &self.multipliers
+    }
+    /// The force elements' reports of the last evaluation (the model's elements in order, each
+    /// its [`ForceElement::report_count`] numbers, then the extra elements'); see
+    /// [`Multibody::report_offset`].
+    pub fn element_reports(&self) -> &[f64] {
+        &self.element_reports
     }
     /// The joint-space mass matrix of the last forward dynamics (both triangles; zero where
     /// branch-induced sparsity puts zeros).

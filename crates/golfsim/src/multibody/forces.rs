@@ -46,6 +46,11 @@ pub struct ForceOutput<'a> {
     pub generalized: &'a mut DVector<f64>,
     /// Spatial forces on each body, in world coordinates about the world origin.
     pub body_forces_world: &'a mut [Force],
+    /// The element's own report slots ([`ForceElement::report_count`] of them, zero on
+    /// entry): numbers it computes anyway and its owner needs at the same state (the
+    /// dissipated powers of an energy balance), read back from the scratch
+    /// (`Scratch::element_reports`) instead of evaluated a second time.
+    pub reports: &'a mut [f64],
 }
 
 impl ForceOutput<'_> {
@@ -81,6 +86,11 @@ pub trait ForceElement: Send + Sync {
     /// energy balances.
     fn potential_energy(&self, _context: &ForceContext) -> f64 {
         0.0
+    }
+    /// Number of numbers the element writes into [`ForceOutput::reports`] at each evaluation
+    /// (0 by default).
+    fn report_count(&self) -> usize {
+        0
     }
 }
 

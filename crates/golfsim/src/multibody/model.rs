@@ -711,6 +711,20 @@ impl Multibody {
         self.elements.push(element);
     }
 
+    /// Where the reports of model element `index` (in the order added) start in
+    /// `Scratch::element_reports`.
+    pub fn report_offset(&self, index: usize) -> usize {
+        self.elements[..index]
+            .iter()
+            .map(|e| e.report_count())
+            .sum()
+    }
+
+    /// Number of force elements of the model (not counting a call's extra elements).
+    pub fn force_element_count(&self) -> usize {
+        self.elements.len()
+    }
+
     /// The description this model was compiled from.
     pub fn description(&self) -> &MultibodyDescription {
         &self.description
