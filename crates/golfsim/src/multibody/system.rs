@@ -111,8 +111,12 @@ impl DenseW {
         if !self.ok {
             return;
         }
-        for (i, x) in self.work.iter_mut().enumerate() {
-            *x = (0..bv.len()).map(|j| self.mass[(i, j)] * bv[j]).sum();
+        // M b as a sum of M's columns (contiguous in column-major storage).
+        self.work.fill(0.0);
+        for (column, b) in self.mass.as_slice().chunks_exact(bv.len()).zip(bv.iter()) {
+            for (x, m) in self.work.iter_mut().zip(column) {
+                *x += m * b;
+            }
         }
         crate::ode::lu::solve(&self.lu, &self.pivots, &mut self.work);
         bv.copy_from_slice(&self.work);
