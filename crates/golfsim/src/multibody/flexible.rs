@@ -224,11 +224,7 @@ pub struct FlexibleTerms {
     /// axes (a beam section: symmetric about its `e1`), so that in `F` it is
     /// `j_r 1 + (j_a - j_r) e e^T` with `e` the rotated `e1`; `None` for any other.
     axisymmetric: Vec<Option<(f64, f64)>>,
-    /// The elements' partial velocities `[w_j; l_j]` as rows (`n_e x 6 n_el`, six columns per
-    /// element) and their momenta `[J w_j; m l_j]` as columns (`6 n_el x n_e`):
-    /// `M_ee = A B` in one matrix product.
-    partials: DMatrix<f64>,
-    momenta: DMatrix<f64>,
+    work_force: Vec<Force>,
     /// `I_F(eta)`: the elements' inertia about `F` (the body's rigid part excluded).
     pub inertia: Inertia,
     /// `C(eta)`: the momentum about `F` per unit `eta'_j`, one column per coordinate.
@@ -300,8 +296,7 @@ impl FlexibleTerms {
                     (diagonal && j[(1, 1)] == j[(2, 2)]).then(|| (j[(1, 1)], j[(0, 0)] - j[(1, 1)]))
                 })
                 .collect(),
-            partials: DMatrix::zeros(n_e, 6 * n_el),
-            momenta: DMatrix::zeros(6 * n_el, n_e),
+            work_force: vec![Force::zero(); n_e],
             inertia: Inertia::zero(),
             coupling: vec![Force::zero(); n_e],
             mass_ee: DMatrix::zeros(n_e, n_e),
@@ -383,6 +378,7 @@ impl FlexibleTerms {
         // `I c + v x* (I v)` and `phi_j . f` (the cross terms cancel), with fewer operations.
         self.inertia = Inertia::zero();
         self.bias_force = Force::zero();
+        self.mass_ee.fill(0.0);
         for j in 0..n_e {
             self.coupling[j] = Force::zero();
             self.bias_e[j] = 0.0;
@@ -390,6 +386,7 @@ impl FlexibleTerms {
         let (big_w, v0) = (v_frame.angular, v_frame.linear);
         let frame_accel = big_w.cross(&v0);
         let elements = body.mass_elements();
+        let mass_ee = self.mass_ee.as_mut_slice();
         for (k, e) in elements.iter().enumerate() {
             let r = &kin.rotation[k];
             let p = kin.position[k];
@@ -415,25 +412,25 @@ impl FlexibleTerms {
             self.bias_force += Force::new(spin + p.cross(&force), force);
             let wk = &kin.partial_angular[k * n_e..(k + 1) * n_e];
             let lk = &kin.partial_linear[k * n_e..(k + 1) * n_e];
-            let rows = 6 * n_el;
-            let (a, b) = (self.partials.as_mut_slice(), self.momenta.as_mut_slice());
-            for (j, (wj, lj)) in wk.iter().zip(lk).enumerate() {
+            for (j, ((wj, lj), wf)) in wk
+                .iter()
+                .zip(lk)
+                .zip(self.work_force.iter_mut())
+                .enumerate()
+            {
                 let jwj = jw * wj;
                 let mlj = lj * m;
+                *wf = Force::new(jwj, mlj);
                 self.coupling[j] += Force::new(jwj + p.cross(&mlj), mlj);
                 self.bias_e[j] += wj.dot(&spin) + lj.dot(&force);
-                for r in 0..3 {
-                    a[(6 * k + r) * n_e + j] = wj[r];
-                    a[(6 * k + 3 + r) * n_e + j] = lj[r];
+            }
+            for (j, wf) in self.work_force[..n_e].iter().enumerate() {
+                let col = &mut mass_ee[j * n_e..j * n_e + j + 1];
+                for ((mlj, wl), ll) in col.iter_mut().zip(wk).zip(lk) {
+                    *mlj += wl.dot(&wf.moment) + ll.dot(&wf.force);
                 }
-                let o = j * rows + 6 * k;
-                b[o..o + 3].copy_from_slice(jwj.as_slice());
-                b[o + 3..o + 6].copy_from_slice(mlj.as_slice());
             }
         }
-        // M_ee = sum_k W_k^T J_k W_k + m_k L_k^T L_k = A B (one matrix product), made
-        // exactly symmetric from its upper triangle.
-        self.mass_ee.gemm(1.0, &self.partials, &self.momenta, 0.0);
         for j in 0..n_e {
             for l in 0..j {
                 self.mass_ee[(j, l)] = self.mass_ee[(l, j)];
