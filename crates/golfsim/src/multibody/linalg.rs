@@ -105,8 +105,7 @@ impl MassTree {
 /// Table 6.3: `L[k][i]`, `i` an ancestor of `k`, in the lower triangle). The cost is the sum
 /// over coordinates of their depth squared instead of `n^3 / 6`: two free bodies are two 6 x 6
 /// blocks, not one 12 x 12. Entries of constant coordinates in `l` are left as they are (their
-/// factor, computed once when the model is built). The diagonal holds `1 / L[k][k]` (the
-/// solves multiply by it). Returns the first non-positive pivot on failure.
+/// factor, from [`ltl_in_place`] once). Returns the first non-positive pivot on failure.
 pub fn ltl_factor(m: &DMatrix<f64>, l: &mut DMatrix<f64>, tree: &MassTree) -> Result<(), usize> {
     let ld = l.nrows();
     let parent = &tree.parent;
@@ -143,9 +142,9 @@ fn ltl_factor_coordinates(
         if d.is_nan() || d <= 0.0 || d.is_infinite() {
             return Err(k);
         }
-        let inv = 1.0 / d.sqrt();
-        // The diagonal keeps the reciprocal: the solves multiply instead of dividing.
-        h[k + k * ld] = inv;
+        let d = d.sqrt();
+        h[k + k * ld] = d;
+        let inv = 1.0 / d;
         let mut i = parent[k];
         while i != NO_PARENT {
             h[k + i * ld] *= inv;
@@ -185,7 +184,7 @@ pub fn ltl_solve_lt_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) 
         if x[i] == 0.0 {
             continue;
         }
-        let xi = x[i] * h[i + i * ld];
+        let xi = x[i] / h[i + i * ld];
         x[i] = xi;
         let mut j = parent[i];
         while j != NO_PARENT {
@@ -206,7 +205,7 @@ pub fn ltl_solve_l_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
             s -= h[i + j * ld] * x[j];
             j = parent[j];
         }
-        x[i] = s * h[i + i * ld];
+        x[i] = s / h[i + i * ld];
     }
 }
 
