@@ -1352,7 +1352,7 @@ impl Multibody {
                     q[qo + 5] = nq.j;
                     q[qo + 6] = nq.k;
                 }
-                JointModel::Spherical => {
+                JointModel::Spherical | JointModel::SphericalParentFrame => {
                     let quat = nalgebra::UnitQuaternion::from_quaternion(
                         nalgebra::Quaternion::new(q[qo], q[qo + 1], q[qo + 2], q[qo + 3]),
                     );
@@ -1361,23 +1361,13 @@ impl Multibody {
                         delta[vo + 1],
                         delta[vo + 2],
                     ));
-                    let nq = quat * dr;
-                    q[qo] = nq.w;
-                    q[qo + 1] = nq.i;
-                    q[qo + 2] = nq.j;
-                    q[qo + 3] = nq.k;
-                }
-                JointModel::SphericalParentFrame => {
-                    // The increment is a joint-frame rotation: it multiplies from the left.
-                    let quat = nalgebra::UnitQuaternion::from_quaternion(
-                        nalgebra::Quaternion::new(q[qo], q[qo + 1], q[qo + 2], q[qo + 3]),
-                    );
-                    let dr = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(
-                        delta[vo],
-                        delta[vo + 1],
-                        delta[vo + 2],
-                    ));
-                    let nq = dr * quat;
+                    // A child-frame increment multiplies from the right, a joint-frame one
+                    // from the left.
+                    let nq = if matches!(b.joint, JointModel::Spherical) {
+                        quat * dr
+                    } else {
+                        dr * quat
+                    };
                     q[qo] = nq.w;
                     q[qo + 1] = nq.i;
                     q[qo + 2] = nq.j;
