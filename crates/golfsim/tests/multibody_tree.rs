@@ -731,3 +731,48 @@ fn force_element_reports_are_laid_out_model_elements_first_then_the_extra_ones()
         .unwrap();
     assert_eq!(s.element_reports(), &[1.0, 0.5, 2.0, 1.0]);
 }
+
+#[test]
+fn relative_point_jacobian_is_the_difference_of_the_two_point_jacobians_linear_rows_1e_13() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for model in random_models() {
+        let n = model.bodies().len();
+        if n < 2 {
+            continue;
+        }
+        let mut s = model.scratch();
+        let nv = model.nv();
+        let (mut ja, mut jb) = (DMatrix::zeros(6, nv), DMatrix::zeros(6, nv));
+        let mut g = vec![0.0; 3 * nv];
+        for _ in 0..5 {
+            let st = models::random_state(&model, &mut rng);
+            model.kinematics(&st, &mut s);
+            let (a, b) = (rng.gen_range(0..n), rng.gen_range(0..n));
+            let p = Vector3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            );
+            // The same world point in each body's frame.
+            let in_body = |i: usize| {
+                let k = &s.kinematics;
+                k.body_rotation(Some(i)).transpose()
+                    * (p - k.point_position(Some(i), &Vector3::zeros()))
+            };
+            let (pa, pb) = (in_body(a), in_body(b));
+            model.point_jacobian(&s, a, &pa, &mut ja);
+            model.point_jacobian(&s, b, &pb, &mut jb);
+            model.relative_point_jacobian(&s, a, b, &p, &mut g);
+            for r in 0..3 {
+                for c in 0..nv {
+                    let want = ja[(r + 3, c)] - jb[(r + 3, c)];
+                    assert!(
+                        (g[r * nv + c] - want).abs() <= 1e-13 * (1.0 + want.abs()),
+                        "row {r} column {c}: {} vs {want}",
+                        g[r * nv + c]
+                    );
+                }
+            }
+        }
+    }
+}

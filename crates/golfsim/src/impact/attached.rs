@@ -783,8 +783,6 @@ struct WSolver {
     dg: Vec<f64>,
     d: Matrix3<f64>,
     da: Matrix3<f64>,
-    jac_a: DMatrix<f64>,
-    jac_b: DMatrix<f64>,
     dydt: Vec<f64>,
 }
 
@@ -799,8 +797,6 @@ impl WSolver {
             dg: vec![0.0; 3 * nv],
             d: Matrix3::zeros(),
             da: Matrix3::zeros(),
-            jac_a: DMatrix::zeros(6, nv),
-            jac_b: DMatrix::zeros(6, nv),
             dydt: vec![0.0; n],
         }
     }
@@ -926,21 +922,17 @@ impl OdeSystem for ImpactSystem<'_> {
                 &ck.tangential_velocity_W,
                 &ck.geometry.normal_W,
             );
-            let p_W = ck.geometry.point_W;
-            let zero = Vector3::zeros();
-            let in_body = |b: usize| {
-                k.body_rotation(Some(b)).transpose() * (p_W - k.point_position(Some(b), &zero))
-            };
             let bodies = &impact.element.bodies;
-            mb.point_jacobian(scratch, bodies.cover, &in_body(bodies.cover), &mut w.jac_a);
-            mb.point_jacobian(scratch, bodies.head, &in_body(bodies.head), &mut w.jac_b);
-            for r in 0..3 {
-                for c in 0..nv {
-                    let g = w.jac_a[(r + 3, c)] - w.jac_b[(r + 3, c)];
-                    w.g[r * nv + c] = g;
-                    w.u[r * nv + c] = g;
-                }
-                if w.dense.is_none() {
+            mb.relative_point_jacobian(
+                scratch,
+                bodies.cover,
+                bodies.head,
+                &ck.geometry.point_W,
+                &mut w.g,
+            );
+            w.u.copy_from_slice(&w.g);
+            if w.dense.is_none() {
+                for r in 0..3 {
                     mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
                 }
             }

@@ -901,6 +901,35 @@ impl Multibody {
         }
     }
 
+    /// The 3 x nv Jacobian (row-major into `out`) of the relative velocity `v_a - v_b` of the
+    /// points of `body_a` and `body_b` that are at the world point `p_world` now (a contact
+    /// point's slip velocity): the linear rows of the two point Jacobians, subtracted, without
+    /// forming them. Needs [`Self::kinematics`] first.
+    pub fn relative_point_jacobian(
+        &self,
+        scratch: &Scratch,
+        body_a: usize,
+        body_b: usize,
+        p_world: &Vector3<f64>,
+        out: &mut [f64],
+    ) {
+        let nv = self.nv;
+        out[..3 * nv].fill(0.0);
+        for (body, sign) in [(body_a, 1.0), (body_b, -1.0)] {
+            self.point_columns(
+                Some(body),
+                p_world,
+                &scratch.kinematics,
+                &scratch.flex,
+                |col, _, lin| {
+                    for r in 0..3 {
+                        out[r * nv + col] += sign * lin[r];
+                    }
+                },
+            );
+        }
+    }
+
     /// The 6 x nv world Jacobian of a point fixed in `body` (rows: angular velocity, then the
     /// point's linear velocity, world coordinates). Needs [`Self::kinematics`] first.
     pub fn point_jacobian(
