@@ -730,6 +730,14 @@ fn force_element_reports_are_laid_out_model_elements_first_then_the_extra_ones()
         .forward_dynamics(&st, &Inputs::default(), &mut s)
         .unwrap();
     assert_eq!(s.element_reports(), &[1.0, 0.5, 2.0, 1.0]);
+    // A model without elements keeps no reports of an earlier call's extra element.
+    let bare = Multibody::new(&models::chain(3)).unwrap();
+    let mut s = bare.scratch();
+    bare.forward_dynamics(&st, &inputs, &mut s).unwrap();
+    assert_eq!(s.element_reports(), &[5.0, 2.5]);
+    bare.forward_dynamics(&st, &Inputs::default(), &mut s)
+        .unwrap();
+    assert!(s.element_reports().is_empty(), "{:?}", s.element_reports());
 }
 
 #[test]

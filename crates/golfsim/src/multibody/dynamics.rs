@@ -364,6 +364,9 @@ impl Multibody {
                 s.element_forces[f.v_offset + j] = *x;
             }
         }
+        // Each element appends its zeroed report slots (no allocation once the capacity is
+        // there).
+        s.element_reports.clear();
         s.has_external = !(self.elements.is_empty() && extra.is_empty());
         if !s.has_external {
             return;
@@ -378,27 +381,20 @@ impl Multibody {
             v: state.v.as_slice(),
             kinematics: &s.kinematics,
         };
-        let counts = self.elements.iter().map(|e| e.report_count());
-        let total: usize = counts.chain(extra.iter().map(|e| e.report_count())).sum();
-        if s.element_reports.len() != total {
-            s.element_reports.resize(total, 0.0);
-        }
-        s.element_reports.fill(0.0);
-        let mut offset = 0;
         let all = self
             .elements
             .iter()
             .map(|e| e.as_ref())
             .chain(extra.iter().map(|e| e.as_ref()));
         for e in all {
-            let n = e.report_count();
+            let offset = s.element_reports.len();
+            s.element_reports.resize(offset + e.report_count(), 0.0);
             let mut out = ForceOutput {
                 generalized: &mut s.element_forces,
                 body_forces_world: &mut s.external_world,
-                reports: &mut s.element_reports[offset..offset + n],
+                reports: &mut s.element_reports[offset..],
             };
             e.apply(&ctx, &mut out);
-            offset += n;
         }
     }
 
@@ -791,8 +787,8 @@ impl Multibody {
     /// CRBA with nothing skipped at the neutral configuration, then `L^T L` of the constant
     /// coordinates. A constant block that is not positive definite is left to the
     /// per-evaluation path (which reports it with the state).
-    pub(crate) fn set_constant_blocks(&mut self) {
-        if !self.constant_body.iter().any(|&c| c) {
+    pub(crate) fn set_constant_blocks(&mut self, constant_dof: &[bool]) {
+        if !constant_dof.iter().any(|&c| c) {
             return;
         }
         let flags = std::mem::replace(&mut self.constant_body, vec![false; self.bodies.len()]);
@@ -800,10 +796,7 @@ impl Multibody {
         let state = self.state();
         self.kinematics(&state, &mut s);
         self.crba(&mut s);
-        let mut constant_dof = vec![false; self.nv];
-        for (b, _) in self.bodies.iter().zip(&flags).filter(|(_, &c)| c) {
-            constant_dof[b.v_offset..b.v_offset + b.joint.nv()].fill(true);
-        }
+        // A tree that factors exactly the constant coordinates (the others marked constant).
         let variable: Vec<bool> = constant_dof.iter().map(|c| !c).collect();
         let once = super::linalg::MassTree::new(self.mass_tree.parent.clone(), &variable);
         let mut factor = DMatrix::zeros(self.nv, self.nv);

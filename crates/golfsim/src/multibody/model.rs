@@ -624,7 +624,7 @@ impl Multibody {
             flexible: flexible_bodies,
             description: description.clone(),
         };
-        model.set_constant_blocks();
+        model.set_constant_blocks(&constant_dof);
         for (k, e) in description.force_elements.iter().enumerate() {
             let element: Arc<dyn ForceElement> = match e {
                 ForceElementDescription::LinearSpringDamper {

@@ -65,8 +65,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::rosenbrock::fill_hermite;
 use super::{
-    accept_with_end_slope, all_finite, begin, error_norm, guard_step, LowRankW, OdeSystem,
-    Solution, SolverError, SolverOptions, SolverStats, StepControl, Trace, Work,
+    accept_with_end_slope, all_finite, error_norm, guard_step, start, LowRankW, OdeSystem,
+    Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
 /// The largest rank of the low-rank part.
@@ -504,7 +504,6 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     options: &SolverOptions,
 ) -> Result<Solution, SolverError> {
     let n = system.dimension();
-    let n_events = system.event_count();
     let mut st = Stages {
         d: std::array::from_fn(|_| vec![0.0; n]),
         qd: [Vector3::zeros(); 7],
@@ -514,15 +513,16 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
         err: vec![0.0; n],
     };
     let mut fac = Factors::new(n);
-    let mut w = Work::new(n, n_events);
-    w.y.copy_from_slice(y0);
+    let Start {
+        mut w,
+        mut stats,
+        mut trace,
+        span,
+        h,
+    } = start(system, t0, y0, t_end, options, fill_hermite, 6, true)?;
     let mut t = t0;
-    let mut stats = SolverStats::default();
-    let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
-
-    let span = t_end - t0;
     let mut c = StepControl {
-        h: begin(system, t, span, options, &mut w, &mut stats, true)?,
+        h,
         last_rejected: false,
         // 1 / (embedded order + 1).
         exponent: 0.25,

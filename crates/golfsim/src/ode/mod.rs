@@ -479,17 +479,24 @@ impl Work {
     }
 }
 
-/// The scaled RMS norm of an error estimate `err` of the step from `y` to `y_new`: each entry
-/// over `atol + rtol max(|y|, |y_new|)`.
+/// One entry of an error estimate over its weight `atol + rtol max(|y|, |y_new|)` (a zero
+/// weight, possible with `atol = 0`, counts as the smallest positive one).
+#[inline]
+fn scaled(e: f64, y: f64, y_new: f64, options: &SolverOptions) -> f64 {
+    let scale = options.atol + options.rtol * y.abs().max(y_new.abs());
+    if scale > 0.0 {
+        e / scale
+    } else {
+        e / f64::MIN_POSITIVE
+    }
+}
+
+/// The scaled RMS norm of an error estimate `err` of the step from `y` to `y_new`
+/// ([`scaled`] entry by entry).
 fn error_norm(err: &[f64], y: &[f64], y_new: &[f64], options: &SolverOptions) -> f64 {
     let mut sum = 0.0;
     for ((e, a), b) in err.iter().zip(y).zip(y_new) {
-        let scale = options.atol + options.rtol * a.abs().max(b.abs());
-        let q = if scale > 0.0 {
-            e / scale
-        } else {
-            e / f64::MIN_POSITIVE
-        };
+        let q = scaled(*e, *a, *b, options);
         sum += q * q;
     }
     (sum / err.len().max(1) as f64).sqrt()
@@ -705,17 +712,17 @@ pub fn integrate<S: OdeSystem + ?Sized>(
         Method::ExpRk4 => return exprk::integrate(system, t0, y0, t_end, options),
         Method::DormandPrince45 => {}
     }
-    let n_events = system.event_count();
-    let mut w = Work::new(n, n_events);
-    w.y.copy_from_slice(y0);
-    let mut t = t0;
-    let mut stats = SolverStats::default();
     // FSAL: the last stage k[6] is f at the new point.
-    let mut trace = Trace::new(options.record, Work::fill_dense, 6, t, &w.y);
-
-    let span = t_end - t0;
+    let Start {
+        mut w,
+        mut stats,
+        mut trace,
+        span,
+        h,
+    } = start(system, t0, y0, t_end, options, Work::fill_dense, 6, false)?;
+    let mut t = t0;
     let mut c = StepControl {
-        h: begin(system, t, span, options, &mut w, &mut stats, false)?,
+        h,
         last_rejected: false,
         exponent: 0.2,
         growth: 10.0,
@@ -796,12 +803,7 @@ fn step<S: OdeSystem + ?Sized>(
     let mut sum = 0.0;
     for i in 0..n {
         let e = h * (E1 * k0[i] + E3 * k2[i] + E4 * k3[i] + E5 * k4[i] + E6 * k5[i] + E7 * k6[i]);
-        let scale = options.atol + options.rtol * y[i].abs().max(y_new[i].abs());
-        let r = if scale > 0.0 {
-            e / scale
-        } else {
-            e / f64::MIN_POSITIVE
-        };
+        let r = scaled(e, y[i], y_new[i], options);
         sum += r * r;
     }
     if !all_finite(&w.y_new) || !all_finite(&w.k[6]) {
@@ -845,6 +847,48 @@ fn begin<S: OdeSystem + ?Sized>(
         }
     };
     Ok(h.min(options.max_step_s).min(span))
+}
+
+/// What every stepper starts from ([`start`]).
+struct Start {
+    /// Work storage holding `y0`, `f(t0, y0)` in `k[0]` and the events' values.
+    w: Work,
+    stats: SolverStats,
+    /// The trace, its first sample at `t0`.
+    trace: Trace,
+    /// `t_end - t0`.
+    span: f64,
+    /// The first step size.
+    h: f64,
+}
+
+/// The start shared by the steppers: work storage and statistics, the trace with the
+/// stepper's dense-output filler and the index of its end slope in `k` (`fsal`), then
+/// [`begin`] (with `state_last` as there).
+#[allow(clippy::too_many_arguments)]
+fn start<S: OdeSystem + ?Sized>(
+    system: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    options: &SolverOptions,
+    fill_dense: fn(&mut Work, f64),
+    fsal: usize,
+    state_last: bool,
+) -> Result<Start, SolverError> {
+    let mut w = Work::new(system.dimension(), system.event_count());
+    w.y.copy_from_slice(y0);
+    let mut stats = SolverStats::default();
+    let trace = Trace::new(options.record, fill_dense, fsal, t0, &w.y);
+    let span = t_end - t0;
+    let h = begin(system, t0, span, options, &mut w, &mut stats, state_last)?;
+    Ok(Start {
+        w,
+        stats,
+        trace,
+        span,
+        h,
+    })
 }
 
 /// The step-size control shared by the embedded-pair steppers (Dormand-Prince, Rosenbrock-W,

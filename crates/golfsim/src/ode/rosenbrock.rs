@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    accept_with_end_slope, all_finite, begin, guard_step, lu, OdeSystem, Solution, SolverError,
-    SolverOptions, SolverStats, StepControl, Trace, Work,
+    accept_with_end_slope, all_finite, guard_step, lu, scaled, start, OdeSystem, Solution,
+    SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
 /// Number of stages.
@@ -332,12 +332,7 @@ fn attempt<S: OdeSystem + ?Sized>(
             e += tr.e[j] * st.u[j][r];
         }
         w.y_new[r] = w.y[r] + dy;
-        let scale = options.atol + options.rtol * w.y[r].abs().max(w.y_new[r].abs());
-        let q = if scale > 0.0 {
-            e / scale
-        } else {
-            e / f64::MIN_POSITIVE
-        };
+        let q = scaled(e, w.y[r], w.y_new[r], options);
         sum += q * q;
     }
     if !all_finite(&w.y_new) {
@@ -375,22 +370,22 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     tr: &Transformed,
 ) -> Result<Solution, SolverError> {
     let n = system.dimension();
-    let n_events = system.event_count();
     let mut st = Stages {
         u: vec![vec![0.0; n]; tr.stages],
         rhs: vec![0.0; n],
     };
-    let mut w = Work::new(n, n_events);
     let mut lin = Linear::new(n);
-    w.y.copy_from_slice(y0);
-    let mut t = t0;
-    let mut stats = SolverStats::default();
     // k[6] is f at the new point, evaluated after each accepted step.
-    let mut trace = Trace::new(options.record, fill_hermite, 6, t, &w.y);
-
-    let span = t_end - t0;
+    let Start {
+        mut w,
+        mut stats,
+        mut trace,
+        span,
+        h,
+    } = start(system, t0, y0, t_end, options, fill_hermite, 6, true)?;
+    let mut t = t0;
     let mut c = StepControl {
-        h: begin(system, t, span, options, &mut w, &mut stats, true)?,
+        h,
         last_rejected: false,
         exponent: tr.error_exponent,
         growth: 5.0,

@@ -22,8 +22,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    all_finite, begin, error_norm, guard_step, lu, Accepted, OdeSystem, Solution, SolverError,
-    SolverOptions, SolverStats, Trace, Work,
+    all_finite, error_norm, guard_step, lu, start, Accepted, OdeSystem, Solution, SolverError,
+    SolverOptions, SolverStats, Start, Work,
 };
 
 /// Number of stages.
@@ -149,21 +149,6 @@ impl Implicit {
     }
 }
 
-/// Scaled RMS norm of `v` with weights `atol + rtol |y|`.
-fn scaled_rms(v: &[f64], y: &[f64], options: &SolverOptions) -> f64 {
-    let mut sum = 0.0;
-    for (vi, yi) in v.iter().zip(y) {
-        let scale = options.atol + options.rtol * yi.abs();
-        let r = if scale > 0.0 {
-            vi / scale
-        } else {
-            vi / f64::MIN_POSITIVE
-        };
-        sum += r * r;
-    }
-    (sum / v.len().max(1) as f64).sqrt()
-}
-
 enum Attempt {
     /// All stages converged: scaled error estimate, and whether Newton converged slowly.
     Done { error: f64, slow: bool },
@@ -206,7 +191,8 @@ fn attempt<S: OdeSystem + ?Sized>(
                 im.delta[r] = im.s[r] + hg * im.f[r] - im.ys[r];
             }
             lu::solve(&im.matrix, &im.pivots, &mut im.delta);
-            let norm = scaled_rms(&im.delta, &w.y, options);
+            // The weights of `y` alone: `max(|y|, |y|)`.
+            let norm = error_norm(&im.delta, &w.y, &w.y, options);
             if !norm.is_finite() {
                 return Attempt::NewtonFailed;
             }
@@ -292,18 +278,16 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     t_end: f64,
     options: &SolverOptions,
 ) -> Result<Solution, SolverError> {
-    let n = system.dimension();
-    let n_events = system.event_count();
-    let mut w = Work::new(n, n_events);
-    let mut im = Implicit::new(n, options);
-    w.y.copy_from_slice(y0);
-    let mut t = t0;
-    let mut stats = SolverStats::default();
+    let mut im = Implicit::new(system.dimension(), options);
     // Stiffly accurate: the last stage's derivative k[STAGES] is f at the new point.
-    let mut trace = Trace::new(options.record, fill_hermite, STAGES, t, &w.y);
-
-    let span = t_end - t0;
-    let mut h = begin(system, t, span, options, &mut w, &mut stats, false)?;
+    let Start {
+        mut w,
+        mut stats,
+        mut trace,
+        span,
+        mut h,
+    } = start(system, t0, y0, t_end, options, fill_hermite, STAGES, false)?;
+    let mut t = t0;
     let mut attempts = 0usize;
     let mut last_rejected = false;
 
