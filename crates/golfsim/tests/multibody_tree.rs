@@ -661,6 +661,10 @@ fn constant_mass_matrix_rows_of_a_shell_on_a_free_core_equal_the_general_crba_1e
     let mut d = shell_model(JointKind::SphericalParentFrame);
     d.bodies[1].inertia_kgm2[2][2] *= 1.0 + 1e-9;
     let general = Multibody::new(&d).unwrap();
+    // The constant block's solves multiply by its inverse (the ABA comparison above checks
+    // their accelerations); the general model substitutes.
+    assert!(constant.uses_constant_block_inverses());
+    assert!(!general.uses_constant_block_inverses());
     let mut rng = ChaCha8Rng::seed_from_u64(10);
     let (mut s1, mut s2) = (constant.scratch(), general.scratch());
     let mut first: Option<DMatrix<f64>> = None;

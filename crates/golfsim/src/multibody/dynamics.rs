@@ -813,6 +813,7 @@ impl Multibody {
             }
         }
         self.constant_body = flags;
+        self.mass_tree.set_constant_inverses(&self.constant_factor);
     }
 
     fn factor_mass_matrix(&self, state: &State, s: &mut Scratch) -> Result<(), MultibodyError> {
@@ -943,11 +944,18 @@ impl Multibody {
         });
     }
 
+    /// Whether the mass-matrix solves multiply the constant blocks (see
+    /// [`Self::bodies`]' constant rows) by their precomputed inverses instead of substituting
+    /// through them (docs/multibody.md, "Constant rows").
+    pub fn uses_constant_block_inverses(&self) -> bool {
+        self.mass_tree.has_constant_inverses()
+    }
+
     /// `x <- M^-1 x` with the mass matrix factorised by the last [`Self::forward_dynamics`]
     /// on `scratch` (tree dynamics: loop constraints are not applied). For structured
     /// Jacobians of implicit integrators (`impact::attached`).
     pub fn solve_mass_matrix(&self, scratch: &Scratch, x: &mut [f64]) {
-        ltl_solve_in_place(&scratch.cholesky, &self.mass_tree.parent, x);
+        ltl_solve_in_place(&scratch.cholesky, &self.mass_tree, x);
     }
 
     /// `Y = L^-T J^T` (half solves, `M = L^T L`), `A = J M^-1 J^T = Y^T Y`, and its factor:
@@ -1059,27 +1067,29 @@ impl Multibody {
             s.vdot[i] = applied + s.element_forces[i] - s.tau[i];
         }
         s.bias_forces.copy_from(&s.tau);
+        let m = self.constraint_rows();
+        if m == 0 {
+            ltl_solve_in_place(&s.cholesky, &self.mass_tree, s.vdot.as_mut_slice());
+            return Ok(&s.vdot);
+        }
         // vdot = M^-1 (f + J^T lambda) = L^-1 (z + Y lambda) with z = L^-T f, Y = L^-T J^T:
         // the tree acceleration's J vdot_0 = J L^-1 z = Y^T z needs no second half solve.
         ltl_solve_lt_in_place(&s.cholesky, &self.mass_tree.parent, s.vdot.as_mut_slice());
-        let m = self.constraint_rows();
-        if m > 0 {
-            self.constraint_terms(state, s);
-            self.constraint_matrices(s);
-            let (kp, kd) = match self.options.baumgarte_time_constant_s {
-                Some(tc) => (1.0 / (tc * tc), 2.0 / tc),
-                None => (0.0, 0.0),
-            };
-            for r in 0..m {
-                let jv = s.lt_jt.column(r).dot(&s.vdot);
-                s.rhs_m[r] = -s.jdot_v[r] - kd * s.residual_rate[r] - kp * s.residual[r] - jv;
-            }
-            self.solve_multipliers(s);
-            let mut w = std::mem::replace(&mut s.work_nv, DVector::zeros(0));
-            self.lt_jt_times_multipliers(s, w.as_mut_slice());
-            s.vdot += &w;
-            s.work_nv = w;
+        self.constraint_terms(state, s);
+        self.constraint_matrices(s);
+        let (kp, kd) = match self.options.baumgarte_time_constant_s {
+            Some(tc) => (1.0 / (tc * tc), 2.0 / tc),
+            None => (0.0, 0.0),
+        };
+        for r in 0..m {
+            let jv = s.lt_jt.column(r).dot(&s.vdot);
+            s.rhs_m[r] = -s.jdot_v[r] - kd * s.residual_rate[r] - kp * s.residual[r] - jv;
         }
+        self.solve_multipliers(s);
+        let mut w = std::mem::replace(&mut s.work_nv, DVector::zeros(0));
+        self.lt_jt_times_multipliers(s, w.as_mut_slice());
+        s.vdot += &w;
+        s.work_nv = w;
         ltl_solve_l_in_place(&s.cholesky, &self.mass_tree.parent, s.vdot.as_mut_slice());
         Ok(&s.vdot)
     }

@@ -86,6 +86,58 @@ pub struct MassTree {
     /// The coordinates to factorise at each evaluation, in decreasing order (the others are
     /// constant).
     pub variable_desc: Vec<usize>,
+    /// The constant coordinates' blocks with their inverses, once
+    /// [`set_constant_inverses`](Self::set_constant_inverses) has run: the full solve
+    /// [`ltl_solve_in_place`] then multiplies by these instead of substituting through them.
+    blocks: Vec<InverseBlock>,
+}
+
+/// The inverse `M_B^-1` of one constant block of the mass matrix: coordinates
+/// `start..start + n`, a root coordinate and the rest of its tree (nothing outside couples to
+/// them), column-major. A product with it replaces the two substitutions, whose cost at
+/// these sizes is mostly the walk up the tree and the divisions.
+#[derive(Clone, Debug, PartialEq)]
+struct InverseBlock {
+    start: usize,
+    n: usize,
+    inverse: Vec<f64>,
+}
+
+impl InverseBlock {
+    /// `x <- M_B^-1 x` (`x` the block's coordinates).
+    #[inline]
+    fn apply(&self, x: &mut [f64]) {
+        // Fixed sizes unroll: a free body (6) with rotation-invariant leaves (3 each).
+        match self.n {
+            3 => apply_fixed::<3>(&self.inverse, x),
+            6 => apply_fixed::<6>(&self.inverse, x),
+            9 => apply_fixed::<9>(&self.inverse, x),
+            12 => apply_fixed::<12>(&self.inverse, x),
+            n => {
+                let mut y = vec![0.0; n];
+                for (col, &xj) in self.inverse.chunks_exact(n).zip(x.iter()) {
+                    for (yi, a) in y.iter_mut().zip(col) {
+                        *yi += a * xj;
+                    }
+                }
+                x.copy_from_slice(&y);
+            }
+        }
+    }
+}
+
+/// `x <- A x` for a column-major `N x N` matrix `a`.
+#[inline]
+fn apply_fixed<const N: usize>(a: &[f64], x: &mut [f64]) {
+    let a = &a[..N * N];
+    let xb: [f64; N] = (&*x).try_into().expect("N coordinates");
+    let mut y = [0.0; N];
+    for j in 0..N {
+        for i in 0..N {
+            y[i] += a[i + j * N] * xb[j];
+        }
+    }
+    x.copy_from_slice(&y);
 }
 
 impl MassTree {
@@ -96,7 +148,62 @@ impl MassTree {
         Self {
             parent,
             variable_desc,
+            blocks: Vec::new(),
         }
+    }
+
+    /// Precompute the inverses of the constant coordinates' blocks from `l`, their factor
+    /// (the constant coordinates are those not in `variable_desc`). A block is a root
+    /// coordinate and the coordinates after it whose ancestors all lie in the block; if the
+    /// constant coordinates do not split that way (a tree numbered out of order), nothing is
+    /// precomputed and the solves substitute as for the others. Returns whether the blocks
+    /// were set.
+    pub fn set_constant_inverses(&mut self, l: &DMatrix<f64>) -> bool {
+        let nv = self.parent.len();
+        let mut constant = vec![true; nv];
+        for &k in &self.variable_desc {
+            constant[k] = false;
+        }
+        let mut ranges: Vec<(usize, usize)> = Vec::new();
+        for k in (0..nv).filter(|&k| constant[k]) {
+            let root = self.parent[k] == NO_PARENT;
+            match ranges.last_mut() {
+                Some((start, end)) if *end == k && !root => {
+                    let mut j = self.parent[k];
+                    while j != NO_PARENT {
+                        if j < *start {
+                            return false;
+                        }
+                        j = self.parent[j];
+                    }
+                    *end = k + 1;
+                }
+                _ if root => ranges.push((k, k + 1)),
+                _ => return false,
+            }
+        }
+        let plain = MassTree::new(self.parent.clone(), &vec![false; nv]);
+        let mut e = vec![0.0; nv];
+        let mut blocks = Vec::with_capacity(ranges.len());
+        for (start, end) in ranges {
+            let n = end - start;
+            // Column j of M_B^-1 is M^-1 e_j (the block does not couple to the rest).
+            let mut inverse = vec![0.0; n * n];
+            for j in 0..n {
+                e.fill(0.0);
+                e[start + j] = 1.0;
+                ltl_solve_in_place(l, &plain, &mut e);
+                inverse[j * n..(j + 1) * n].copy_from_slice(&e[start..end]);
+            }
+            blocks.push(InverseBlock { start, n, inverse });
+        }
+        self.blocks = blocks;
+        true
+    }
+
+    /// Whether the constant blocks' inverses are in use.
+    pub fn has_constant_inverses(&self) -> bool {
+        !self.blocks.is_empty()
     }
 }
 
@@ -169,9 +276,39 @@ fn ltl_factor_coordinates(
 /// Solve `L^T L x = b` in place (`x` holds `b` on entry), with `l` from [`ltl_factor`] and
 /// the same parent array (Featherstone 2008, Table 6.4): [`ltl_solve_lt_in_place`] then
 /// [`ltl_solve_l_in_place`].
-pub fn ltl_solve_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
-    ltl_solve_lt_in_place(l, parent, x);
-    ltl_solve_l_in_place(l, parent, x);
+///
+/// With the constant blocks' inverses set ([`MassTree::set_constant_inverses`]) the
+/// constant coordinates are multiplied by them and only the others substituted.
+pub fn ltl_solve_in_place(l: &DMatrix<f64>, tree: &MassTree, x: &mut [f64]) {
+    if tree.blocks.is_empty() {
+        ltl_solve_lt_in_place(l, &tree.parent, x);
+        ltl_solve_l_in_place(l, &tree.parent, x);
+        return;
+    }
+    let ld = l.nrows();
+    let h = l.as_slice();
+    let parent = &tree.parent;
+    for &i in &tree.variable_desc {
+        let xi = x[i] / h[i + i * ld];
+        x[i] = xi;
+        let mut j = parent[i];
+        while j != NO_PARENT {
+            x[j] -= h[i + j * ld] * xi;
+            j = parent[j];
+        }
+    }
+    for &i in tree.variable_desc.iter().rev() {
+        let mut s = x[i];
+        let mut j = parent[i];
+        while j != NO_PARENT {
+            s -= h[i + j * ld] * x[j];
+            j = parent[j];
+        }
+        x[i] = s / h[i + i * ld];
+    }
+    for b in &tree.blocks {
+        b.apply(&mut x[b.start..b.start + b.n]);
+    }
 }
 
 /// `x <- L^-T x` (the first half of [`ltl_solve_in_place`]: `M^-1 = L^-1 L^-T`). Zero
@@ -599,10 +736,14 @@ mod tests {
         let mut sparse = a0.clone();
         ltl_in_place(&mut sparse, &parent).unwrap();
         let mut x = b;
-        ltl_solve_in_place(&sparse, &parent, &mut x);
+        ltl_solve_in_place(
+            &sparse,
+            &MassTree::new(parent.to_vec(), &[false; 8]),
+            &mut x,
+        );
         // The per-evaluation route: coordinates 5..8 constant (factored once), the rest
         // copied from the matrix and factored.
-        let tree = MassTree::new(
+        let mut tree = MassTree::new(
             parent.to_vec(),
             &[false, false, false, false, false, true, true, true],
         );
@@ -617,8 +758,22 @@ mod tests {
         }
         ltl_factor(&a0, &mut l, &tree).unwrap();
         let mut x2 = b;
-        ltl_solve_in_place(&l, &parent, &mut x2);
+        ltl_solve_in_place(&l, &tree, &mut x2);
         assert_eq!(x, x2);
+        // With the constant blocks ({5} and {6, 7}) multiplied by their inverses: the same
+        // solution to rounding.
+        assert!(tree.set_constant_inverses(&l));
+        assert!(tree.has_constant_inverses());
+        assert_eq!(tree.blocks.len(), 2);
+        let mut x3 = b;
+        ltl_solve_in_place(&l, &tree, &mut x3);
+        for i in 0..n {
+            assert!((x3[i] - x[i]).abs() < 1e-15, "{i}: {} vs {}", x3[i], x[i]);
+        }
+        // Constant coordinates whose tree is not numbered from its root: no blocks.
+        let mut odd = MassTree::new(vec![NO_PARENT, NO_PARENT, 0], &[true, true, true]);
+        assert!(!odd.set_constant_inverses(&DMatrix::identity(3, 3)));
+        assert!(!odd.has_constant_inverses());
         let ax = &a0 * DVector::from_column_slice(&x);
         for i in 0..n {
             assert!(
