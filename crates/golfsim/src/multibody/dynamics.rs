@@ -1425,33 +1425,39 @@ impl Multibody {
             let (qo, vo) = (b.q_offset, b.v_offset);
             match b.joint {
                 JointModel::Free => {
-                    let (w, x, y, z) = (q[qo + 3], q[qo + 4], q[qo + 5], q[qo + 6]);
+                    let (q, v) = (&q[qo..qo + 7], &v[vo..vo + 6]);
+                    let qdot = &mut qdot[qo..qo + 7];
+                    let (w, x, y, z) = (q[3], q[4], q[5], q[6]);
                     let r = super::spatial::quaternion_matrix(w, x, y, z);
-                    let p = r * Vector3::new(v[vo + 3], v[vo + 4], v[vo + 5]);
-                    qdot[qo..qo + 3].copy_from_slice(p.as_slice());
-                    let (ox, oy, oz) = (v[vo], v[vo + 1], v[vo + 2]);
+                    let p = r * Vector3::new(v[3], v[4], v[5]);
+                    qdot[..3].copy_from_slice(p.as_slice());
+                    let (ox, oy, oz) = (v[0], v[1], v[2]);
                     // q' = q (x) (0, w_body) / 2
-                    qdot[qo + 3] = 0.5 * (-x * ox - y * oy - z * oz);
-                    qdot[qo + 4] = 0.5 * (w * ox + y * oz - z * oy);
-                    qdot[qo + 5] = 0.5 * (w * oy + z * ox - x * oz);
-                    qdot[qo + 6] = 0.5 * (w * oz + x * oy - y * ox);
+                    qdot[3] = 0.5 * (-x * ox - y * oy - z * oz);
+                    qdot[4] = 0.5 * (w * ox + y * oz - z * oy);
+                    qdot[5] = 0.5 * (w * oy + z * ox - x * oz);
+                    qdot[6] = 0.5 * (w * oz + x * oy - y * ox);
                 }
                 JointModel::Spherical => {
-                    let (w, x, y, z) = (q[qo], q[qo + 1], q[qo + 2], q[qo + 3]);
-                    let (ox, oy, oz) = (v[vo], v[vo + 1], v[vo + 2]);
-                    qdot[qo] = 0.5 * (-x * ox - y * oy - z * oz);
-                    qdot[qo + 1] = 0.5 * (w * ox + y * oz - z * oy);
-                    qdot[qo + 2] = 0.5 * (w * oy + z * ox - x * oz);
-                    qdot[qo + 3] = 0.5 * (w * oz + x * oy - y * ox);
+                    let (q, v) = (&q[qo..qo + 4], &v[vo..vo + 3]);
+                    let qdot = &mut qdot[qo..qo + 4];
+                    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+                    let (ox, oy, oz) = (v[0], v[1], v[2]);
+                    qdot[0] = 0.5 * (-x * ox - y * oy - z * oz);
+                    qdot[1] = 0.5 * (w * ox + y * oz - z * oy);
+                    qdot[2] = 0.5 * (w * oy + z * ox - x * oz);
+                    qdot[3] = 0.5 * (w * oz + x * oy - y * ox);
                 }
                 JointModel::SphericalParentFrame => {
                     // q' = (0, w_joint) (x) q / 2
-                    let (w, x, y, z) = (q[qo], q[qo + 1], q[qo + 2], q[qo + 3]);
-                    let (ox, oy, oz) = (v[vo], v[vo + 1], v[vo + 2]);
-                    qdot[qo] = 0.5 * (-x * ox - y * oy - z * oz);
-                    qdot[qo + 1] = 0.5 * (w * ox - y * oz + z * oy);
-                    qdot[qo + 2] = 0.5 * (w * oy - z * ox + x * oz);
-                    qdot[qo + 3] = 0.5 * (w * oz - x * oy + y * ox);
+                    let (q, v) = (&q[qo..qo + 4], &v[vo..vo + 3]);
+                    let qdot = &mut qdot[qo..qo + 4];
+                    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+                    let (ox, oy, oz) = (v[0], v[1], v[2]);
+                    qdot[0] = 0.5 * (-x * ox - y * oy - z * oz);
+                    qdot[1] = 0.5 * (w * ox - y * oz + z * oy);
+                    qdot[2] = 0.5 * (w * oy - z * ox + x * oz);
+                    qdot[3] = 0.5 * (w * oz - x * oy + y * ox);
                 }
                 _ => {
                     let n = b.joint.nv();
