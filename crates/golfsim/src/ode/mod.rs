@@ -308,19 +308,35 @@ pub enum SolverError {
     },
 }
 
-/// The continuous extension of one accepted step.
-#[derive(Clone, Debug, PartialEq)]
-struct DenseStep {
-    t0: f64,
-    h: f64,
-    /// Five coefficient vectors `r1..r5`, each of the state's dimension, stored back to back.
+/// The continuous extension of the accepted steps: each step's start and length, and its
+/// five coefficient vectors `r1..r5` (each of the state's dimension) back to back in one
+/// buffer, so that recording a step allocates nothing once the buffer has grown.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct DenseOutput {
+    /// `(t0, h)` of each step.
+    steps: Vec<(f64, f64)>,
+    /// `5 n` coefficients per step.
     coefficients: Vec<f64>,
 }
 
-impl DenseStep {
-    fn evaluate(&self, t: f64, out: &mut [f64]) {
+impl DenseOutput {
+    fn push(&mut self, t0: f64, h: f64, coefficients: &[f64]) {
+        self.steps.push((t0, h));
+        self.coefficients.extend_from_slice(coefficients);
+    }
+
+    fn evaluate(&self, i: usize, t: f64, out: &mut [f64]) {
         let n = out.len();
-        evaluate_dense(&self.coefficients, n, (t - self.t0) / self.h, out);
+        let (t0, h) = self.steps[i];
+        let r = &self.coefficients[i * 5 * n..(i + 1) * 5 * n];
+        evaluate_dense(r, n, (t - t0) / h, out);
+    }
+
+    /// Start and end of the covered span.
+    fn span(&self) -> Option<(f64, f64)> {
+        let (t0, _) = *self.steps.first()?;
+        let (t1, h) = *self.steps.last()?;
+        Some((t0, t1 + h))
     }
 }
 
@@ -340,41 +356,37 @@ pub struct Solution {
     /// `(t, y)` at the start and after every accepted step (with [`Record::Steps`] or
     /// [`Record::Dense`]); the last sample is the final state.
     pub samples: Vec<(f64, Vec<f64>)>,
-    dense: Vec<DenseStep>,
+    dense: DenseOutput,
 }
 
 impl Solution {
     /// The continuous solution at `t` (needs [`Record::Dense`] or [`Record::Interpolant`]); `t`
     /// within the integrated span.
     pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SolverError> {
-        if self.dense.is_empty() {
+        let Some((start, end)) = self.dense.span() else {
             return Err(SolverError::Interpolation {
                 t,
                 why: "no dense output was recorded (use Record::Dense or Record::Interpolant)",
             });
-        }
-        let first = &self.dense[0];
-        let last = &self.dense[self.dense.len() - 1];
+        };
         let span_tol = 1e-12 * (1.0 + t.abs());
-        if !(t >= first.t0 - span_tol && t <= last.t0 + last.h + span_tol) {
+        if !(t >= start - span_tol && t <= end + span_tol) {
             return Err(SolverError::Interpolation {
                 t,
                 why: "outside the integrated time span",
             });
         }
-        let i = self
-            .dense
-            .partition_point(|step| step.t0 + step.h < t)
-            .min(self.dense.len() - 1);
-        self.dense[i].evaluate(t, out);
+        let steps = &self.dense.steps;
+        let i = steps
+            .partition_point(|&(t0, h)| t0 + h < t)
+            .min(steps.len() - 1);
+        self.dense.evaluate(i, t, out);
         Ok(())
     }
 
     /// Start and end of the time span covered by dense output, if recorded.
     pub fn dense_span(&self) -> Option<(f64, f64)> {
-        let first = self.dense.first()?;
-        let last = self.dense.last()?;
-        Some((first.t0, last.t0 + last.h))
+        self.dense.span()
     }
 }
 
@@ -533,7 +545,7 @@ struct Trace {
     /// The stage holding `f(t_new, y_new)` after an accepted step (first same as last).
     fsal: usize,
     samples: Vec<(f64, Vec<f64>)>,
-    dense: Vec<DenseStep>,
+    dense: DenseOutput,
     events: Vec<EventHit>,
 }
 
@@ -550,7 +562,7 @@ impl Trace {
             fill_dense,
             fsal,
             samples,
-            dense: Vec::new(),
+            dense: DenseOutput::default(),
             events: Vec::new(),
         }
     }
@@ -570,11 +582,7 @@ impl Trace {
     /// Records the dense step of `step` when dense output is asked for.
     fn push_dense(&mut self, step: Accepted, w: &Work) {
         if self.record.dense() {
-            self.dense.push(DenseStep {
-                t0: step.t,
-                h: step.h,
-                coefficients: w.dense.clone(),
-            });
+            self.dense.push(step.t, step.h, &w.dense);
         }
     }
 
