@@ -280,32 +280,14 @@ fn ltl_factor_coordinates(
 /// With the constant blocks' inverses set ([`MassTree::set_constant_inverses`]) the
 /// constant coordinates are multiplied by them and only the others substituted.
 pub fn ltl_solve_in_place(l: &DMatrix<f64>, tree: &MassTree, x: &mut [f64]) {
+    let parent = &tree.parent;
     if tree.blocks.is_empty() {
-        ltl_solve_lt_in_place(l, &tree.parent, x);
-        ltl_solve_l_in_place(l, &tree.parent, x);
+        substitute_lt(l, parent, (0..x.len()).rev(), x);
+        substitute_l(l, parent, 0..x.len(), x);
         return;
     }
-    let ld = l.nrows();
-    let h = l.as_slice();
-    let parent = &tree.parent;
-    for &i in &tree.variable_desc {
-        let xi = x[i] / h[i + i * ld];
-        x[i] = xi;
-        let mut j = parent[i];
-        while j != NO_PARENT {
-            x[j] -= h[i + j * ld] * xi;
-            j = parent[j];
-        }
-    }
-    for &i in tree.variable_desc.iter().rev() {
-        let mut s = x[i];
-        let mut j = parent[i];
-        while j != NO_PARENT {
-            s -= h[i + j * ld] * x[j];
-            j = parent[j];
-        }
-        x[i] = s / h[i + i * ld];
-    }
+    substitute_lt(l, parent, tree.variable_desc.iter().copied(), x);
+    substitute_l(l, parent, tree.variable_desc.iter().rev().copied(), x);
     for b in &tree.blocks {
         b.apply(&mut x[b.start..b.start + b.n]);
     }
@@ -315,9 +297,24 @@ pub fn ltl_solve_in_place(l: &DMatrix<f64>, tree: &MassTree, x: &mut [f64]) {
 /// entries are skipped (exactly: they change nothing), so a right-hand side that lives on
 /// one branch of the tree (a loop constraint's row) only touches that branch.
 pub fn ltl_solve_lt_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+    substitute_lt(l, parent, (0..x.len()).rev(), x);
+}
+
+/// `x <- L^-1 x` (the second half of [`ltl_solve_in_place`]).
+pub fn ltl_solve_l_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+    substitute_l(l, parent, 0..x.len(), x);
+}
+
+/// `L^-T` on the coordinates `desc` (decreasing; their ancestors among them).
+fn substitute_lt(
+    l: &DMatrix<f64>,
+    parent: &[usize],
+    desc: impl Iterator<Item = usize>,
+    x: &mut [f64],
+) {
     let ld = l.nrows();
     let h = l.as_slice();
-    for i in (0..x.len()).rev() {
+    for i in desc {
         if x[i] == 0.0 {
             continue;
         }
@@ -331,11 +328,16 @@ pub fn ltl_solve_lt_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) 
     }
 }
 
-/// `x <- L^-1 x` (the second half of [`ltl_solve_in_place`]).
-pub fn ltl_solve_l_in_place(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+/// `L^-1` on the coordinates `asc` (increasing; their ancestors among them).
+fn substitute_l(
+    l: &DMatrix<f64>,
+    parent: &[usize],
+    asc: impl Iterator<Item = usize>,
+    x: &mut [f64],
+) {
     let ld = l.nrows();
     let h = l.as_slice();
-    for i in 0..x.len() {
+    for i in asc {
         let mut s = x[i];
         let mut j = parent[i];
         while j != NO_PARENT {
