@@ -114,17 +114,21 @@ impl InverseBlock {
             9 => apply_fixed::<9>(&self.inverse, x),
             12 => apply_fixed::<12>(&self.inverse, x),
             n => {
-                let mut y = vec![0.0; n];
+                let mut y = [0.0; MAX_INVERSE_BLOCK];
                 for (col, &xj) in self.inverse.chunks_exact(n).zip(x.iter()) {
                     for (yi, a) in y.iter_mut().zip(col) {
                         *yi += a * xj;
                     }
                 }
-                x.copy_from_slice(&y);
+                x.copy_from_slice(&y[..n]);
             }
         }
     }
 }
+
+/// The largest constant block multiplied by its inverse (a free body with six
+/// rotation-invariant leaves); a model with a larger one keeps the substitution.
+const MAX_INVERSE_BLOCK: usize = 24;
 
 /// `x <- A x` for a column-major `N x N` matrix `a`.
 #[inline]
@@ -155,9 +159,9 @@ impl MassTree {
     /// Precompute the inverses of the constant coordinates' blocks from `l`, their factor
     /// (the constant coordinates are those not in `variable_desc`). A block is a root
     /// coordinate and the coordinates after it whose ancestors all lie in the block; if the
-    /// constant coordinates do not split that way (a tree numbered out of order), nothing is
-    /// precomputed and the solves substitute as for the others. Returns whether the blocks
-    /// were set.
+    /// constant coordinates do not split that way (a tree numbered out of order), or a block
+    /// has more than 24 coordinates, nothing is precomputed and the solves substitute as for
+    /// the others. Returns whether the blocks were set.
     pub fn set_constant_inverses(&mut self, l: &DMatrix<f64>) -> bool {
         let nv = self.parent.len();
         let mut constant = vec![true; nv];
@@ -181,6 +185,12 @@ impl MassTree {
                 _ if root => ranges.push((k, k + 1)),
                 _ => return false,
             }
+        }
+        if ranges
+            .iter()
+            .any(|(start, end)| end - start > MAX_INVERSE_BLOCK)
+        {
+            return false;
         }
         let plain = MassTree::new(self.parent.clone(), &vec![false; nv]);
         let mut e = vec![0.0; nv];
@@ -776,6 +786,12 @@ mod tests {
         let mut odd = MassTree::new(vec![NO_PARENT, NO_PARENT, 0], &[true, true, true]);
         assert!(!odd.set_constant_inverses(&DMatrix::identity(3, 3)));
         assert!(!odd.has_constant_inverses());
+        // A block over the size limit: none either (a chain of 25 from one root).
+        let chain: Vec<usize> = (0..25)
+            .map(|k: usize| k.checked_sub(1).unwrap_or(NO_PARENT))
+            .collect();
+        let mut big = MassTree::new(chain, &[true; 25]);
+        assert!(!big.set_constant_inverses(&DMatrix::identity(25, 25)));
         let ax = &a0 * DVector::from_column_slice(&x);
         for i in 0..n {
             assert!(
