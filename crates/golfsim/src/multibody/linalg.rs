@@ -192,17 +192,18 @@ impl MassTree {
         {
             return false;
         }
-        let plain = MassTree::new(self.parent.clone(), &vec![false; nv]);
         let mut e = vec![0.0; nv];
         let mut blocks = Vec::with_capacity(ranges.len());
         for (start, end) in ranges {
             let n = end - start;
-            // Column j of M_B^-1 is M^-1 e_j (the block does not couple to the rest).
+            // Column j of M_B^-1 is M^-1 e_j, by substitution on the block alone (it does
+            // not couple to the rest; `l` need hold nothing else).
             let mut inverse = vec![0.0; n * n];
             for j in 0..n {
                 e.fill(0.0);
                 e[start + j] = 1.0;
-                ltl_solve_in_place(l, &plain, &mut e);
+                substitute_lt(l, &self.parent, (start..end).rev(), &mut e);
+                substitute_l(l, &self.parent, start..end, &mut e);
                 inverse[j * n..(j + 1) * n].copy_from_slice(&e[start..end]);
             }
             blocks.push(InverseBlock { start, n, inverse });
