@@ -944,9 +944,9 @@ impl Multibody {
         });
     }
 
-    /// Whether the mass-matrix solves multiply the constant blocks (see
-    /// [`Self::bodies`]' constant rows) by their precomputed inverses instead of substituting
-    /// through them (docs/multibody.md, "Constant rows").
+    /// Whether the full mass-matrix solves multiply the constant blocks (a free body with
+    /// rotation-invariant leaves, whose rows never change) by their precomputed inverses
+    /// instead of substituting through them (docs/multibody.md, "Formulation and why").
     pub fn uses_constant_block_inverses(&self) -> bool {
         self.mass_tree.has_constant_inverses()
     }

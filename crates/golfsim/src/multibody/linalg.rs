@@ -107,9 +107,9 @@ impl InverseBlock {
     /// `x <- M_B^-1 x` (`x` the block's coordinates).
     #[inline]
     fn apply(&self, x: &mut [f64]) {
-        // Fixed sizes unroll: a free body (6) with rotation-invariant leaves (3 each).
+        // Fixed sizes unroll: a constant block is a free body (6) with 0, 1 or 2
+        // rotation-invariant leaves (3 each); more leaves take the loop.
         match self.n {
-            3 => apply_fixed::<3>(&self.inverse, x),
             6 => apply_fixed::<6>(&self.inverse, x),
             9 => apply_fixed::<9>(&self.inverse, x),
             12 => apply_fixed::<12>(&self.inverse, x),
@@ -285,7 +285,7 @@ fn ltl_factor_coordinates(
 }
 
 /// Solve `L^T L x = b` in place (`x` holds `b` on entry), with `l` from [`ltl_factor`] and
-/// the same parent array (Featherstone 2008, Table 6.4): [`ltl_solve_lt_in_place`] then
+/// the same tree (Featherstone 2008, Table 6.4): [`ltl_solve_lt_in_place`] then
 /// [`ltl_solve_l_in_place`].
 ///
 /// With the constant blocks' inverses set ([`MassTree::set_constant_inverses`]) the
@@ -782,6 +782,33 @@ mod tests {
         ltl_solve_in_place(&l, &tree, &mut x3);
         for i in 0..n {
             assert!((x3[i] - x[i]).abs() < 1e-15, "{i}: {} vs {}", x3[i], x[i]);
+        }
+        // The unrolled products (6, 9 and 12 coordinates: a free body with 0, 1, 2 leaves,
+        // whose coordinates form one chain) against the substitution, 1e-14 relative.
+        for n in [6usize, 9, 12] {
+            let chain: Vec<usize> = (0..n)
+                .map(|k: usize| k.checked_sub(1).unwrap_or(NO_PARENT))
+                .collect();
+            let g = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+            let a = &g * g.transpose() + DMatrix::identity(n, n) * n as f64;
+            let mut l = a.clone();
+            let mut tree = MassTree::new(chain.clone(), &vec![true; n]);
+            ltl_in_place(&mut l, &chain).unwrap();
+            let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let mut reference = rhs.clone();
+            ltl_solve_in_place(&l, &tree, &mut reference);
+            assert!(tree.set_constant_inverses(&l));
+            let mut x = rhs.clone();
+            ltl_solve_in_place(&l, &tree, &mut x);
+            let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                assert!(
+                    (x[i] - reference[i]).abs() <= 1e-14 * scale,
+                    "n {n}, {i}: {} vs {}",
+                    x[i],
+                    reference[i]
+                );
+            }
         }
         // Constant coordinates whose tree is not numbered from its root: no blocks.
         let mut odd = MassTree::new(vec![NO_PARENT, NO_PARENT, 0], &[true, true, true]);
