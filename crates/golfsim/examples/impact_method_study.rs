@@ -1,7 +1,7 @@
 //! Work and accuracy of the free-body impact's integrators: `impact_method_study [N]` runs,
 //! for each method and tolerance pair of the table below (or `CASES="method:rtol:atol ..."`),
 //! the four deliveries of the convergence test (centre, toe -20 mm, high +10 mm, oblique) and
-//! prints the evaluations, the time per impact (N repeats, default 20), the largest error
+//! prints the evaluations (largest and mean), the time per impact (N repeats, default 20), the largest error
 //! against Dormand-Prince at rtol 1e-11 (ball speed km/h, spin rpm), and the largest change
 //! when both tolerances are halved (the criterion of 04-impact.md: < 0.01 km/h, < 1 rpm).
 //! `CLUB=rigid` runs the rigid full club instead; `WIDE=count` replaces the four deliveries
@@ -81,10 +81,11 @@ fn main() {
         .map(|(_, d)| run(&with(Method::DormandPrince45, 1e-11, 1e-13), d, 1).0)
         .collect();
     println!(
-        "method rtol atol | evals (max) | us/impact (mean) | err km/h, rpm | halving km/h, rpm"
+        "method rtol atol | evals (max, mean) | us/impact (mean) | err km/h, rpm | halving km/h, rpm"
     );
     for (method, rtol, atol) in cases {
         let (mut ev, mut us, mut err, mut half) = (0usize, 0.0, (0.0f64, 0.0f64), (0.0f64, 0.0f64));
+        let mut ev_sum = 0usize;
         let us_total = deliveries().len() as f64;
         for ((name, d), r) in deliveries().iter().zip(&reference) {
             let (a, e, dt) = run(&with(method, rtol, atol), d, repeats);
@@ -95,6 +96,7 @@ fn main() {
                 println!("  {name}: {e} evaluations, error {ev:.2e} km/h {es:.2e} rpm, halving {hv:.2e} km/h {hs:.2e} rpm");
             }
             ev = ev.max(e);
+            ev_sum += e;
             us += dt * 1e6 / us_total;
             let (dv, ds) = impact_cases::differences(&a, r);
             err = (err.0.max(dv), err.1.max(ds));
@@ -102,8 +104,12 @@ fn main() {
             half = (half.0.max(dv), half.1.max(ds));
         }
         println!(
-            "{method:?} {rtol:e} {atol:e} | {ev} | {us:.0} | {:.2e}, {:.2e} | {:.2e}, {:.2e}",
-            err.0, err.1, half.0, half.1
+            "{method:?} {rtol:e} {atol:e} | {ev} ({:.0} mean) | {us:.0} | {:.2e}, {:.2e} | {:.2e}, {:.2e}",
+            ev_sum as f64 / us_total,
+            err.0,
+            err.1,
+            half.0,
+            half.1
         );
     }
 }

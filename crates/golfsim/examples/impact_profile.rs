@@ -1,6 +1,6 @@
 //! Profiling driver for the free-body impact: `impact_profile [N] [RTOL] [ATOL]` runs N default
 //! impacts (default 100, the default solver tolerances) and prints the time per impact, the
-//! integrator's work and the launch; with `HIST=1` also the history (every 1 us: time,
+//! integrator's work, the launch and the energy balance (with the normal impulse and peak); with `HIST=1` also the history (every 1 us: time,
 //! spacing, normal force, the slip speed recovered from the friction law). `METHOD=exprk4|
 //! dormand_prince45|sdirk4|ros34pw2` picks the method, `CLUB=rigid|chain` the rigid or the
 //! segment-chain full club, `CLUB=ritz [COUNTS=uABCD]` the flexible one (`FLEX_METHOD`,
@@ -155,5 +155,17 @@ fn main() {
         o.launch.sidespin_rpm,
         o.launch.rifle_spin_rpm,
         o.contact_time_s
+    );
+    let e = &o.energy;
+    println!(
+        "energy: lost {:.6} J, hysteresis {:.6} J, friction {:.6} J, cover damping {:.6} J, \
+         residual {:.3e} J; normal impulse {:.9} N s, peak {:.3} N",
+        e.kinetic_before_j - e.kinetic_after_j,
+        e.hysteresis_j,
+        e.friction_j,
+        e.cover_damping_j,
+        e.residual_j(),
+        o.normal_impulse_ns,
+        o.peak_normal_force_n
     );
 }

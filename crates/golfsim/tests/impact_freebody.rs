@@ -578,3 +578,47 @@ fn run_err(m: &FreeBodyImpact) -> String {
     .unwrap_err()
     .to_string()
 }
+
+#[test]
+fn cover_core_spring_from_the_joint_coordinates_equals_the_world_rotation_route_to_1e_12() {
+    // The spring acts as a generalised force on the cover joint's rates (its coordinates);
+    // the energy balance evaluates it from the bodies' world rotations. The generalised
+    // force is the world moment on the cover in core coordinates.
+    let m = default_model();
+    let mb = m.multibody();
+    let spring = m.attached().cover_spring();
+    let mut scratch = mb.scratch();
+    let mut state = m.initial_state(&Delivery::default());
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut worst = 0.0f64;
+    for _ in 0..50 {
+        // A random core attitude, relative cover rotation (up to about 0.6 rad) and rates.
+        for i in 0..state.v.len() {
+            state.v[i] = 300.0 * uniform();
+        }
+        let (qc, qj) = (spring.q_index, mb.bodies()[spring.core].q_offset);
+        for k in 0..4 {
+            state.q[qc + k] = if k == 0 { 1.0 } else { 0.3 * uniform() };
+            state.q[qj + 3 + k] = uniform();
+        }
+        mb.kinematics(&state, &mut scratch);
+        let k = &scratch.kinematics;
+        let (m_world, e_world, p_world) = spring.evaluate(k);
+        let (tau, e_joint, p_joint) = spring.evaluate_joint(state.q.as_slice(), state.v.as_slice());
+        let m_core = k.body_rotation(Some(spring.core)).transpose() * m_world;
+        let scale = m_world.norm().max(1e-3);
+        worst = worst.max((tau - m_core).norm() / scale);
+        worst = worst.max((e_joint - e_world).abs() / e_world.max(1e-12));
+        worst = worst.max((p_joint - p_world).abs() / p_world.max(1e-12));
+    }
+    assert!(
+        worst < 1e-12,
+        "joint vs world spring: {worst:e} relative (limit 1e-12)"
+    );
+}

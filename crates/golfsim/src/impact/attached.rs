@@ -272,10 +272,13 @@ impl AttachedImpact {
             ball_radius_m: ball_model.radius_m,
             bodies: bodies.clone(),
         };
+        let cover_body = &multibody.bodies()[bodies.cover];
         let spring = CoverCoreSpring {
             model: contact_model,
             core: bodies.core,
             cover: bodies.cover,
+            q_index: cover_body.q_offset,
+            v_index: cover_body.v_offset,
         };
         let contact_report = multibody.report_offset(multibody.force_element_count());
         multibody.add_force_element(Arc::new(element.clone()));
@@ -751,6 +754,8 @@ struct ImpactSystem<'m> {
     rhs_t: f64,
     rhs_y: Vec<f64>,
     rhs_valid: bool,
+    /// The contact's normal force at that state (its report; zero apart).
+    rhs_normal_n: f64,
     peak: PeakTracker,
     w: WSolver,
 }
@@ -818,6 +823,7 @@ impl<'m> ImpactSystem<'m> {
             rhs_t: 0.0,
             rhs_y: vec![0.0; mb.nq() + mb.nv()],
             rhs_valid: false,
+            rhs_normal_n: 0.0,
             peak: PeakTracker::default(),
             w: WSolver::new(
                 mb.nv(),
@@ -827,11 +833,16 @@ impl<'m> ImpactSystem<'m> {
         }
     }
 
+    /// Whether `(t, y)` is the state of the last right-hand side (and it succeeded).
+    fn at_last_rhs(&self, t: f64, y: &[f64]) -> bool {
+        self.rhs_valid && t == self.rhs_t && y[..self.n] == self.rhs_y[..]
+    }
+
     /// Body kinematics at `(t, y)`: those of the last right-hand side or of the last load if
     /// the state is the same, else computed into the own scratch.
     fn kinematics_at(&mut self, t: f64, y: &[f64]) -> &Kinematics {
         let n = self.n;
-        if self.rhs_valid && t == self.rhs_t && y[..n] == self.rhs_y[..] {
+        if self.at_last_rhs(t, y) {
             return &self.inner.scratch().kinematics;
         }
         let nq = self.impact.multibody.nq();
@@ -891,13 +902,16 @@ impl OdeSystem for ImpactSystem<'_> {
         let r = &scratch.element_reports()[self.impact.contact_report..];
         dydt[n] = r[CONTACT_REPORT_HYSTERESIS_W];
         dydt[n + 1] = r[CONTACT_REPORT_FRICTION_W];
-        dydt[n + 2] = self.impact.spring.damping_power_w(&scratch.kinematics);
+        dydt[n + 2] = self
+            .impact
+            .spring
+            .damping_power_w(&y[self.impact.multibody.nq()..n]);
         dydt[n + 3] = r[CONTACT_REPORT_NORMAL_N];
+        self.rhs_normal_n = r[CONTACT_REPORT_NORMAL_N];
     }
 
     fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {
-        let n = self.n;
-        if !(self.rhs_valid && t == self.rhs_t && y[..n] == self.rhs_y[..]) {
+        if !self.at_last_rhs(t, y) {
             let mut dydt = std::mem::take(&mut self.w.dydt);
             self.rhs(t, y, &mut dydt);
             self.w.dydt = dydt;
@@ -1035,12 +1049,18 @@ impl OdeSystem for ImpactSystem<'_> {
     fn after_step(&mut self, t: f64, y: &mut [f64]) -> bool {
         let n = self.n;
         let changed = self.inner.after_step(t, &mut y[..n]);
-        let impact = self.impact;
-        let k = self.kinematics_at(t, y);
-        let f = impact
-            .element
-            .evaluate(k)
-            .map_or(0.0, |e| e.force.normal_force_n);
+        // The steppers evaluate the right-hand side at the accepted state: its contact
+        // report is the normal force there (the same evaluation, not a second one).
+        let f = if self.at_last_rhs(t, y) {
+            self.rhs_normal_n
+        } else {
+            let impact = self.impact;
+            let k = self.kinematics_at(t, y);
+            impact
+                .element
+                .evaluate(k)
+                .map_or(0.0, |e| e.force.normal_force_n)
+        };
         self.peak.push(t, f);
         changed
     }

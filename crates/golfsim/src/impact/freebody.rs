@@ -328,6 +328,16 @@ pub const CONTACT_REPORT_FRICTION_W: usize = 1;
 pub const CONTACT_REPORT_NORMAL_N: usize = 2;
 
 /// The cover-core rotational spring-damper as a multibody force element.
+///
+/// It acts on the cover's own joint (a spherical joint at the core's centre), so it is
+/// evaluated from that joint's coordinates: the joint quaternion is the cover's rotation
+/// relative to the core, whose rotation vector `theta` (core coordinates) is the spring's
+/// deflection, and the joint rates are the relative angular velocity in core coordinates.
+/// The moment pair `m` on the cover, `-m` on the core is then the generalised force
+/// `-k_b theta - c_b w_rel` on the joint's three rates alone (its virtual power is
+/// `m . (w_cover - w_core)`), with no body forces to carry through the tree.
+/// [`Self::evaluate`] gives the same moment from the bodies' world rotations (the energy
+/// balance's independent route, tested against this one).
 #[derive(Clone, Debug)]
 pub struct CoverCoreSpring {
     /// Its stiffness and damping (`k_b`, `c_b`).
@@ -336,19 +346,43 @@ pub struct CoverCoreSpring {
     pub core: usize,
     /// The cover's body.
     pub cover: usize,
+    /// Index of the cover joint's quaternion (`w, x, y, z`) in `q`.
+    pub q_index: usize,
+    /// Index of the cover joint's three rates in `v`.
+    pub v_index: usize,
 }
 
 impl CoverCoreSpring {
-    /// The damping's dissipated power `c_b |w_cover - w_core|^2` [W] alone (the third value
-    /// of [`Self::evaluate`], without the rotation vector).
-    pub fn damping_power_w(&self, k: &Kinematics) -> f64 {
-        let w_rel =
-            k.body_angular_velocity(Some(self.cover)) - k.body_angular_velocity(Some(self.core));
-        self.model.c_b * w_rel.norm_squared()
+    /// The damping's dissipated power `c_b |w_cover - w_core|^2` [W] from the joint rates
+    /// `v` (the whole velocity vector).
+    pub fn damping_power_w(&self, v: &[f64]) -> f64 {
+        let w = &v[self.v_index..self.v_index + 3];
+        self.model.c_b * (w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
     }
 
-    /// Moment on the cover [N m] (the core gets its negative), the elastic energy [J] and the
-    /// damping's dissipated power [W].
+    /// The cover's rotation vector relative to the core (core coordinates) from `q`.
+    fn deflection(&self, q: &[f64]) -> Vector3<f64> {
+        let j = &q[self.q_index..self.q_index + 4];
+        let q_rel =
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::new(j[0], j[1], j[2], j[3]));
+        super::contact::rotation_vector(&q_rel)
+    }
+
+    /// The generalised force on the cover joint's rates [N m] (core coordinates), the
+    /// elastic energy [J] and the damping's dissipated power [W], from the coordinates.
+    pub fn evaluate_joint(&self, q: &[f64], v: &[f64]) -> (Vector3<f64>, f64, f64) {
+        let theta = self.deflection(q);
+        let w = Vector3::new(v[self.v_index], v[self.v_index + 1], v[self.v_index + 2]);
+        (
+            -self.model.k_b * theta - self.model.c_b * w,
+            0.5 * self.model.k_b * theta.norm_squared(),
+            self.model.c_b * w.norm_squared(),
+        )
+    }
+
+    /// Moment on the cover [N m] (world components; the core gets its negative), the elastic
+    /// energy [J] and the damping's dissipated power [W], from the bodies' world rotations
+    /// and angular velocities.
     pub fn evaluate(&self, k: &Kinematics) -> (Vector3<f64>, f64, f64) {
         // The relative rotation `R_W_cover R_W_core^T` straight from the body rotations (one
         // quaternion conversion instead of two and a product; the same rotation vector as
@@ -370,12 +404,13 @@ impl CoverCoreSpring {
 
 impl ForceElement for CoverCoreSpring {
     fn apply(&self, c: &ForceContext, out: &mut ForceOutput) {
-        let (m, _, _) = self.evaluate(c.kinematics);
-        out.add_moment(Some(self.cover), &m);
-        out.add_moment(Some(self.core), &(-m));
+        let (tau, _, _) = self.evaluate_joint(c.q, c.v);
+        for (i, t) in tau.iter().enumerate() {
+            out.add_generalized(self.v_index + i, *t);
+        }
     }
     fn potential_energy(&self, c: &ForceContext) -> f64 {
-        self.evaluate(c.kinematics).1
+        0.5 * self.model.k_b * self.deflection(c.q).norm_squared()
     }
 }
 

@@ -228,8 +228,13 @@ impl Multibody {
         // The constant blocks of the mass matrix and their factors, from the model.
         let mass_matrix = self.constant_mass.clone();
         let cholesky = self.constant_factor.clone();
+        // The constant motion subspaces once (the kinematics write only the varying ones).
+        let mut kinematics = Kinematics::new(n);
+        for (b, s) in self.bodies.iter().zip(kinematics.subspace.iter_mut()) {
+            b.joint.constant_subspace_into(s);
+        }
         Scratch {
-            kinematics: Kinematics::new(n),
+            kinematics,
             acceleration: vec![Motion::zero(); n],
             body_force: vec![Force::zero(); n],
             external_world: vec![Force::zero(); n],
@@ -300,7 +305,7 @@ impl Multibody {
         let v = state.v.as_slice();
         for (i, b) in self.bodies.iter().enumerate() {
             let (nq, nv) = (b.joint.nq(), b.joint.nv());
-            let (xj, vj, cj) = b.joint.calc_into(
+            let (xj, vj, cj) = b.joint.calc_varying_into(
                 &q[b.q_offset..b.q_offset + nq],
                 &v[b.v_offset..b.v_offset + nv],
                 state.t,
@@ -610,7 +615,7 @@ impl Multibody {
         let v = state.v.as_slice();
         for (i, b) in self.bodies.iter().enumerate() {
             let (nq, nv) = (b.joint.nq(), b.joint.nv());
-            let (xj, vj, cj) = b.joint.calc_into(
+            let (xj, vj, cj) = b.joint.calc_varying_into(
                 &q[b.q_offset..b.q_offset + nq],
                 &v[b.v_offset..b.v_offset + nv],
                 state.t,

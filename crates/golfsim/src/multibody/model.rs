@@ -105,19 +105,58 @@ impl JointModel {
         t: f64,
         subspace: &mut [Motion; 6],
     ) -> (Transform, Motion, Motion) {
+        self.constant_subspace_into(subspace);
+        self.calc_varying_into(q, v, t, subspace)
+    }
+
+    /// Writes the motion subspace of a joint whose subspace does not depend on `q` (revolute,
+    /// prismatic, fixed, spherical, free) into `subspace` and returns true; false (nothing
+    /// written) for the others. A scratch holds these columns from its creation on, so the
+    /// kinematics need not rewrite them at every evaluation.
+    pub fn constant_subspace_into(&self, subspace: &mut [Motion; 6]) -> bool {
+        match self {
+            JointModel::Revolute { axis } => subspace[0] = Motion::new(*axis, Vector3::zeros()),
+            JointModel::Prismatic { axis } => subspace[0] = Motion::new(Vector3::zeros(), *axis),
+            JointModel::Fixed => {}
+            JointModel::Spherical | JointModel::Free => {
+                let nv = self.nv();
+                for (k, col) in subspace.iter_mut().take(nv).enumerate() {
+                    *col = Motion::zero();
+                    if k < 3 {
+                        col.angular[k] = 1.0;
+                    } else {
+                        col.linear[k - 3] = 1.0;
+                    }
+                }
+            }
+            JointModel::Universal { .. }
+            | JointModel::SphericalParentFrame
+            | JointModel::Prescribed(_) => return false,
+        }
+        true
+    }
+
+    /// [`Self::calc_into`] for a `subspace` that already holds the constant columns
+    /// ([`Self::constant_subspace_into`]): writes only the columns that depend on `q`.
+    #[inline]
+    pub fn calc_varying_into(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        t: f64,
+        subspace: &mut [Motion; 6],
+    ) -> (Transform, Motion, Motion) {
         let mut transform = Transform::identity();
         let mut velocity = Motion::zero();
         let mut bias = Motion::zero();
         match self {
             JointModel::Revolute { axis } => {
                 transform.rotation = axis_angle(axis, q[0]).transpose();
-                subspace[0] = Motion::new(*axis, Vector3::zeros());
-                velocity = subspace[0] * v[0];
+                velocity = Motion::new(axis * v[0], Vector3::zeros());
             }
             JointModel::Prismatic { axis } => {
                 transform.translation = axis * q[0];
-                subspace[0] = Motion::new(Vector3::zeros(), *axis);
-                velocity = subspace[0] * v[0];
+                velocity = Motion::new(Vector3::zeros(), axis * v[0]);
             }
             JointModel::Universal { first, second } => {
                 let r0 = axis_angle(first, q[0]);
@@ -132,10 +171,6 @@ impl JointModel {
             JointModel::Fixed => {}
             JointModel::Spherical => {
                 transform.rotation = quaternion_matrix(q[0], q[1], q[2], q[3]).transpose();
-                for (k, col) in subspace.iter_mut().take(3).enumerate() {
-                    *col = Motion::zero();
-                    col.angular[k] = 1.0;
-                }
                 velocity = Motion::new(Vector3::new(v[0], v[1], v[2]), Vector3::zeros());
             }
             JointModel::SphericalParentFrame => {
@@ -152,14 +187,6 @@ impl JointModel {
             JointModel::Free => {
                 let r = quaternion_matrix(q[3], q[4], q[5], q[6]);
                 transform = Transform::from_pose(&r, &Vector3::new(q[0], q[1], q[2]));
-                for (k, col) in subspace.iter_mut().enumerate() {
-                    *col = Motion::zero();
-                    if k < 3 {
-                        col.angular[k] = 1.0;
-                    } else {
-                        col.linear[k - 3] = 1.0;
-                    }
-                }
                 velocity = Motion::new(
                     Vector3::new(v[0], v[1], v[2]),
                     Vector3::new(v[3], v[4], v[5]),
