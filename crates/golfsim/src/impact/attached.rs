@@ -952,16 +952,19 @@ impl OdeSystem for ImpactSystem<'_> {
             }
             // D G (3 x nv): the rows of Q in J = U (D G) for the exponential integrator, and
             // the dense path's G^T (D G).
-            for r in 0..3 {
-                for j in 0..nv {
-                    w.dg[r * nv + j] = (0..3).map(|c| w.d[(r, c)] * w.g[c * nv + j]).sum();
+            let (g0, g12) = w.g[..3 * nv].split_at(nv);
+            let (g1, g2) = g12.split_at(nv);
+            for (r, dg) in w.dg[..3 * nv].chunks_exact_mut(nv).enumerate() {
+                let (d0, d1, d2) = (w.d[(r, 0)], w.d[(r, 1)], w.d[(r, 2)]);
+                for (((o, a), b), c) in dg.iter_mut().zip(g0).zip(g1).zip(g2) {
+                    *o = d0 * a + d1 * b + d2 * c;
                 }
             }
             if w.dense.is_none() {
                 let mut a = Matrix3::zeros();
-                for i in 0..3 {
-                    for j in 0..3 {
-                        a[(i, j)] = (0..nv).map(|c| w.g[i * nv + c] * w.u[j * nv + c]).sum();
+                for (i, gi) in w.g[..3 * nv].chunks_exact(nv).enumerate() {
+                    for (j, uj) in w.u[..3 * nv].chunks_exact(nv).enumerate() {
+                        a[(i, j)] = gi.iter().zip(uj).map(|(x, y)| x * y).sum();
                     }
                 }
                 w.da = w.d * a;

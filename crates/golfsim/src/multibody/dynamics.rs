@@ -693,6 +693,10 @@ impl Multibody {
 
     /// CRBA for a model without flexible bodies (the rigid fast path).
     fn crba_rigid(&self, s: &mut Scratch) {
+        if self.constant_body.iter().all(|&c| c) {
+            // Every block was set once (Multibody::scratch): nothing to compute.
+            return;
+        }
         let n = self.bodies.len();
         for i in 0..n {
             s.composite[i] = self.bodies[i].inertia;

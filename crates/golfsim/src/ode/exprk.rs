@@ -100,11 +100,13 @@ impl Phi {
         let mut phi = [Matrix3::zeros(); 5];
         let mut acc = Matrix3::identity() * PHI4_TAYLOR[DEGREE];
         for m in (0..DEGREE).rev() {
-            acc = y * acc + Matrix3::identity() * PHI4_TAYLOR[m];
+            acc = y * acc;
+            add_to_diagonal(&mut acc, PHI4_TAYLOR[m]);
         }
         phi[4] = acc;
         for k in (0..4).rev() {
-            phi[k] = y * phi[k + 1] + Matrix3::identity() * INV_FACTORIAL[k];
+            phi[k] = y * phi[k + 1];
+            add_to_diagonal(&mut phi[k], INV_FACTORIAL[k]);
         }
         let mut out = Self { phi };
         for _ in 0..s {
@@ -115,10 +117,18 @@ impl Phi {
 
     /// `phi_k(2 Z)` from `phi_k(Z)` (Skaflestad & Wright 2009, (3.2)).
     pub(super) fn doubled(&self) -> Self {
+        self.doubled_from(0)
+    }
+
+    /// [`Self::doubled`] for `k >= k_min` only (the others NaN, so that a use shows): the
+    /// step's last doubling, whose `phi_0` and `phi_1` nothing reads.
+    fn doubled_from(&self, k_min: usize) -> Self {
         let p = &self.phi;
-        let mut phi = [Matrix3::zeros(); 5];
-        phi[0] = p[0] * p[0];
-        for (k, out) in phi.iter_mut().enumerate().skip(1) {
+        let mut phi = [Matrix3::repeat(f64::NAN); 5];
+        if k_min == 0 {
+            phi[0] = p[0] * p[0];
+        }
+        for (k, out) in phi.iter_mut().enumerate().skip(k_min.max(1)) {
             let mut acc = p[0] * p[k];
             for j in 1..=k {
                 acc += p[j] * INV_FACTORIAL[k - j];
@@ -126,6 +136,13 @@ impl Phi {
             *out = acc * 0.5f64.powi(k as i32);
         }
         Self { phi }
+    }
+}
+
+/// `m += c I` (the diagonal alone: the same numbers as adding `c I`).
+fn add_to_diagonal(m: &mut Matrix3<f64>, c: f64) {
+    for i in 0..3 {
+        m[(i, i)] += c;
     }
 }
 
@@ -191,7 +208,8 @@ impl Coefficients {
     fn new(h: f64, qp: &Matrix3<f64>) -> Self {
         let (quarter, _) = Phi::of(&(qp * (0.25 * h)));
         let half = quarter.doubled();
-        let full = half.doubled();
+        // Only phi_2 .. phi_4 of the full step are read (OpFn::phi(k) takes phi_{k+1}).
+        let full = half.doubled_from(2);
         let phi1_half = OpFn::phi(1, 0.5 * h, &half);
         let phi2_half = OpFn::phi(2, 0.5 * h, &half);
         let phi3_half = OpFn::phi(3, 0.5 * h, &half);
@@ -276,9 +294,22 @@ impl Factors {
     /// `Q x` on the block (zero beyond the rank).
     fn q_times(&self, x: &[f64]) -> Vector3<f64> {
         let mut out = Vector3::zeros();
-        let xb = &x[self.offset..self.offset + self.len];
+        let len = self.len;
+        let xb = &x[self.offset..self.offset + len];
+        if self.rank == MAX_RANK {
+            // The three rows in one pass (each sum in the same order as a row at a time).
+            let (q0, rest) = self.q[..3 * len].split_at(len);
+            let (q1, q2) = rest.split_at(len);
+            let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+            for (((xi, a), b), c) in xb.iter().zip(q0).zip(q1).zip(q2) {
+                s0 += a * xi;
+                s1 += b * xi;
+                s2 += c * xi;
+            }
+            return Vector3::new(s0, s1, s2);
+        }
         for (k, o) in out.iter_mut().enumerate().take(self.rank) {
-            let qk = &self.q[k * self.len..(k + 1) * self.len];
+            let qk = &self.q[k * len..(k + 1) * len];
             *o = qk.iter().zip(xb).map(|(a, b)| a * b).sum();
         }
         out
@@ -286,9 +317,24 @@ impl Factors {
 
     /// `out += P z` (on the block).
     fn add_p_times(&self, z: &Vector3<f64>, out: &mut [f64]) {
-        let ob = &mut out[self.offset..self.offset + self.len];
+        let len = self.len;
+        let ob = &mut out[self.offset..self.offset + len];
+        if self.rank == MAX_RANK {
+            // The three columns in one pass (each entry summed in the same order).
+            let (p0, rest) = self.p[..3 * len].split_at(len);
+            let (p1, p2) = rest.split_at(len);
+            let (z0, z1, z2) = (z[0], z[1], z[2]);
+            for (((o, a), b), c) in ob.iter_mut().zip(p0).zip(p1).zip(p2) {
+                let mut x = *o;
+                x += z0 * a;
+                x += z1 * b;
+                x += z2 * c;
+                *o = x;
+            }
+            return;
+        }
         for (k, zk) in z.iter().enumerate().take(self.rank) {
-            let pk = &self.p[k * self.len..(k + 1) * self.len];
+            let pk = &self.p[k * len..(k + 1) * len];
             for (o, p) in ob.iter_mut().zip(pk) {
                 *o += zk * p;
             }
@@ -561,6 +607,64 @@ mod tests {
 
     fn inv_factorial(k: usize) -> f64 {
         (1..=k).fold(1.0, |acc, i| acc / i as f64)
+    }
+
+    #[test]
+    fn the_last_doubling_gives_the_same_phi_2_to_4_and_nan_for_the_unread_ones() {
+        let z = Matrix3::new(-17.0, 0.4, 3.0, 0.2, -16.5, -1.0, 0.0, 0.3, -0.05);
+        let (p, _) = Phi::of(&z);
+        let (full, upper) = (p.doubled(), p.doubled_from(2));
+        for k in 2..5 {
+            assert_eq!(full.phi[k], upper.phi[k], "phi_{k}");
+        }
+        assert!(upper.phi[0]
+            .iter()
+            .chain(upper.phi[1].iter())
+            .all(|x| x.is_nan()));
+    }
+
+    #[test]
+    fn rank_3_products_equal_the_row_by_row_sums_exactly() {
+        // The fused one-pass Q x and x + P z against the plain per-row loops.
+        let (n, offset, len) = (20, 4, 11);
+        let mut fac = Factors::new(n);
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let p: Vec<f64> = (0..3 * len).map(|_| next()).collect();
+        let q: Vec<f64> = (0..3 * len).map(|_| next()).collect();
+        fac.load(Some(LowRankW {
+            offset,
+            len,
+            rank: 3,
+            p: &p,
+            q: &q,
+        }));
+        let x: Vec<f64> = (0..n).map(|_| next()).collect();
+        let qx = fac.q_times(&x);
+        for k in 0..3 {
+            let mut s = 0.0;
+            for i in 0..len {
+                s += q[k * len + i] * x[offset + i];
+            }
+            assert_eq!(qx[k], s, "row {k}");
+        }
+        let z = Vector3::new(next(), next(), next());
+        let mut out = x.clone();
+        fac.add_p_times(&z, &mut out);
+        for i in 0..n {
+            let mut e = x[i];
+            if (offset..offset + len).contains(&i) {
+                for k in 0..3 {
+                    e += z[k] * p[k * len + i - offset];
+                }
+            }
+            assert_eq!(out[i], e, "entry {i}");
+        }
     }
 
     #[test]
