@@ -362,7 +362,7 @@ impl Multibody {
     /// Evaluate the force elements (model and extra) into `external_world` and
     /// `element_forces`. Needs kinematics.
     fn apply_elements(&self, state: &State, extra: &[Box<dyn ForceElement>], s: &mut Scratch) {
-        s.element_forces.fill(0.0);
+        s.element_forces.as_mut_slice().fill(0.0);
         for &i in &self.flexible {
             let f = self.bodies[i].flexible.as_ref().unwrap();
             for (j, x) in s.flex[f.index].applied.iter().enumerate() {
@@ -656,7 +656,8 @@ impl Multibody {
             let xp = &k.x_parent[i];
             let mut a = match b.parent {
                 Some(p) => xp.apply_motion(&s.acceleration[p]),
-                None => xp.apply_motion(&g),
+                // Gravity is a pure linear motion: X g = (0, R g).
+                None => Motion::new(Vector3::zeros(), xp.rotation * g.linear),
             } + k.joint_bias[i];
             if let Some(vd) = vdot {
                 for c in 0..b.joint.nv() {
@@ -666,8 +667,9 @@ impl Multibody {
             s.acceleration[i] = a;
             let iv = b.inertia.mul_motion(&k.velocity[i]);
             s.body_force[i] = b.inertia.mul_motion(&a) + k.velocity[i].cross_force(&iv);
-            if s.has_external {
-                s.body_force[i] -= k.x_world[i].apply_force(&s.external_world[i]);
+            let ext = &s.external_world[i];
+            if s.has_external && *ext != Force::zero() {
+                s.body_force[i] -= k.x_world[i].apply_force(ext);
             }
         }
         for i in (0..self.bodies.len()).rev() {
@@ -840,7 +842,7 @@ impl Multibody {
 
     /// Constraint terms at the current kinematics: Jacobian, `J' v`, residual, residual rate.
     fn constraint_terms(&self, state: &State, s: &mut Scratch) {
-        s.jacobian.fill(0.0);
+        s.jacobian.as_mut_slice().fill(0.0);
         for (k, c) in self.constraints.iter().enumerate() {
             let row = 3 * k;
             let kin = &s.kinematics;
@@ -1003,7 +1005,9 @@ impl Multibody {
             }
             max_diag = max_diag.max(s.delassus[(r, r)]);
         }
-        s.delassus_factor.copy_from(&s.delassus);
+        s.delassus_factor
+            .as_mut_slice()
+            .copy_from_slice(s.delassus.as_slice());
         let floor = self.options.rank_tolerance * max_diag;
         s.delassus_rank =
             pivoted_cholesky_in_place(&mut s.delassus_factor, m, floor, &mut s.delassus_perm);
@@ -1071,11 +1075,21 @@ impl Multibody {
         self.rnea(None, s);
         self.crba(s);
         self.factor_mass_matrix(state, s)?;
-        for i in 0..self.nv {
-            let applied = inputs.joint_forces.map_or(0.0, |f| f[i]);
-            s.vdot[i] = applied + s.element_forces[i] - s.tau[i];
+        let (element, tau) = (s.element_forces.as_slice(), s.tau.as_slice());
+        let vdot = &mut s.vdot.as_mut_slice()[..self.nv];
+        match inputs.joint_forces {
+            Some(f) => {
+                for (((o, a), e), t) in vdot.iter_mut().zip(&f[..self.nv]).zip(element).zip(tau) {
+                    *o = a + e - t;
+                }
+            }
+            None => {
+                for ((o, e), t) in vdot.iter_mut().zip(element).zip(tau) {
+                    *o = 0.0 + e - t;
+                }
+            }
         }
-        s.bias_forces.copy_from(&s.tau);
+        s.bias_forces.as_mut_slice().copy_from_slice(tau);
         let m = self.constraint_rows();
         if m == 0 {
             ltl_solve_in_place(&s.cholesky, &self.mass_tree, s.vdot.as_mut_slice());

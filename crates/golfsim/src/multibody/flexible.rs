@@ -378,7 +378,7 @@ impl FlexibleTerms {
         // `I c + v x* (I v)` and `phi_j . f` (the cross terms cancel), with fewer operations.
         self.inertia = Inertia::zero();
         self.bias_force = Force::zero();
-        self.mass_ee.fill(0.0);
+        self.mass_ee.as_mut_slice().fill(0.0);
         for j in 0..n_e {
             self.coupling[j] = Force::zero();
             self.bias_e[j] = 0.0;

@@ -101,7 +101,7 @@ impl DenseW {
     /// `b_v <- (M + h gamma S)^-1 M b_v`; leaves `b_v` as it is if the matrix is singular.
     pub fn solve(&mut self, h_gamma: f64, bv: &mut [f64]) {
         if self.h_gamma != h_gamma {
-            self.lu.copy_from(&self.mass);
+            self.lu.as_mut_slice().copy_from_slice(self.mass.as_slice());
             for (l, st) in self.lu.iter_mut().zip(self.stiff.iter()) {
                 *l += h_gamma * st;
             }
@@ -112,7 +112,7 @@ impl DenseW {
             return;
         }
         // M b as a sum of M's columns (contiguous in column-major storage).
-        self.work.fill(0.0);
+        self.work.as_mut_slice().fill(0.0);
         for (column, b) in self.mass.as_slice().chunks_exact(bv.len()).zip(bv.iter()) {
             for (x, m) in self.work.iter_mut().zip(column) {
                 *x += m * b;
