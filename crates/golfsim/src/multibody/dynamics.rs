@@ -220,7 +220,9 @@ impl Multibody {
         }
     }
 
-    /// Preallocated working memory for this model.
+    /// Preallocated working memory for this model (and its clones): it holds the model's
+    /// constant mass-matrix blocks and motion subspaces, so a scratch of another model must
+    /// not be used with this one.
     pub fn scratch(&self) -> Scratch {
         let n = self.bodies.len();
         let nv = self.nv;
