@@ -38,8 +38,8 @@ use crate::flight::Launch;
 use crate::golfer::club::ClubHandle;
 use crate::multibody::{
     diagonal_inertia, BodyDescription, DenseW, FlexibleBodySpec, ForceContext, ForceElement,
-    ForceOutput, Inputs, JointDescription, JointKind, Kinematics, Multibody, MultibodyDescription,
-    MultibodyError, MultibodySystem, Scratch, State, WORLD,
+    ForceOutput, Inputs, JointDescription, JointKind, JointModel, Kinematics, Multibody,
+    MultibodyDescription, MultibodyError, MultibodySystem, Scratch, State, WORLD,
 };
 use crate::ode::{self, OdeSystem, Record, SolverOptions, StopReason};
 
@@ -273,6 +273,11 @@ impl AttachedImpact {
             bodies: bodies.clone(),
         };
         let cover_body = &multibody.bodies()[bodies.cover];
+        // The spring reads the cover joint's quaternion and rates (CoverCoreSpring).
+        debug_assert!(matches!(
+            cover_body.joint,
+            JointModel::SphericalParentFrame | JointModel::Spherical
+        ));
         let spring = CoverCoreSpring {
             model: contact_model,
             core: bodies.core,
@@ -754,8 +759,6 @@ struct ImpactSystem<'m> {
     rhs_t: f64,
     rhs_y: Vec<f64>,
     rhs_valid: bool,
-    /// The contact's normal force at that state (its report; zero apart).
-    rhs_normal_n: f64,
     peak: PeakTracker,
     w: WSolver,
 }
@@ -823,7 +826,6 @@ impl<'m> ImpactSystem<'m> {
             rhs_t: 0.0,
             rhs_y: vec![0.0; mb.nq() + mb.nv()],
             rhs_valid: false,
-            rhs_normal_n: 0.0,
             peak: PeakTracker::default(),
             w: WSolver::new(
                 mb.nv(),
@@ -907,7 +909,6 @@ impl OdeSystem for ImpactSystem<'_> {
             .spring
             .damping_power_w(&y[self.impact.multibody.nq()..n]);
         dydt[n + 3] = r[CONTACT_REPORT_NORMAL_N];
-        self.rhs_normal_n = r[CONTACT_REPORT_NORMAL_N];
     }
 
     fn prepare_w(&mut self, t: f64, y: &[f64]) -> bool {
@@ -1053,9 +1054,10 @@ impl OdeSystem for ImpactSystem<'_> {
         let n = self.n;
         let changed = self.inner.after_step(t, &mut y[..n]);
         // The steppers evaluate the right-hand side at the accepted state: its contact
-        // report is the normal force there (the same evaluation, not a second one).
+        // report, still in the inner scratch, is the normal force there.
         let f = if self.at_last_rhs(t, y) {
-            self.rhs_normal_n
+            self.inner.scratch().element_reports()
+                [self.impact.contact_report + CONTACT_REPORT_NORMAL_N]
         } else {
             let impact = self.impact;
             let k = self.kinematics_at(t, y);

@@ -372,11 +372,11 @@ impl CoverCoreSpring {
     /// elastic energy [J] and the damping's dissipated power [W], from the coordinates.
     pub fn evaluate_joint(&self, q: &[f64], v: &[f64]) -> (Vector3<f64>, f64, f64) {
         let theta = self.deflection(q);
-        let w = Vector3::new(v[self.v_index], v[self.v_index + 1], v[self.v_index + 2]);
+        let w = Vector3::from_column_slice(&v[self.v_index..self.v_index + 3]);
         (
             -self.model.k_b * theta - self.model.c_b * w,
             0.5 * self.model.k_b * theta.norm_squared(),
-            self.model.c_b * w.norm_squared(),
+            self.damping_power_w(v),
         )
     }
 
@@ -410,7 +410,7 @@ impl ForceElement for CoverCoreSpring {
         }
     }
     fn potential_energy(&self, c: &ForceContext) -> f64 {
-        0.5 * self.model.k_b * self.deflection(c.q).norm_squared()
+        self.evaluate_joint(c.q, c.v).1
     }
 }
 

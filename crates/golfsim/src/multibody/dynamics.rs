@@ -1087,7 +1087,7 @@ impl Multibody {
             }
             None => {
                 for ((o, e), t) in vdot.iter_mut().zip(element).zip(tau) {
-                    *o = 0.0 + e - t;
+                    *o = e - t;
                 }
             }
         }

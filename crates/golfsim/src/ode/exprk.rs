@@ -265,6 +265,7 @@ impl Factors {
 
     fn load(&mut self, w: Option<LowRankW<'_>>) {
         self.rank = 0;
+        self.len = 0;
         self.qp = Matrix3::zeros();
         let Some(w) = w else {
             return;
@@ -280,6 +281,9 @@ impl Factors {
         self.rank = rank;
         self.p[..rank * len].copy_from_slice(&w.p[..rank * len]);
         self.q[..rank * len].copy_from_slice(&w.q[..rank * len]);
+        // Rows beyond the rank are zero, so the products below always run over three.
+        self.p[rank * len..MAX_RANK * len].fill(0.0);
+        self.q[rank * len..MAX_RANK * len].fill(0.0);
         for i in 0..rank {
             for j in 0..rank {
                 let (qi, pj) = (
@@ -291,53 +295,38 @@ impl Factors {
         }
     }
 
-    /// `Q x` on the block (zero beyond the rank).
-    fn q_times(&self, x: &[f64]) -> Vector3<f64> {
-        let mut out = Vector3::zeros();
-        let len = self.len;
-        let xb = &x[self.offset..self.offset + len];
-        if self.rank == MAX_RANK {
-            // The three rows in one pass (each sum in the same order as a row at a time).
-            let (q0, rest) = self.q[..3 * len].split_at(len);
-            let (q1, q2) = rest.split_at(len);
-            let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
-            for (((xi, a), b), c) in xb.iter().zip(q0).zip(q1).zip(q2) {
-                s0 += a * xi;
-                s1 += b * xi;
-                s2 += c * xi;
-            }
-            return Vector3::new(s0, s1, s2);
-        }
-        for (k, o) in out.iter_mut().enumerate().take(self.rank) {
-            let qk = &self.q[k * len..(k + 1) * len];
-            *o = qk.iter().zip(xb).map(|(a, b)| a * b).sum();
-        }
-        out
+    /// The three rows of `Q` (or columns of `P`) on the block, zero beyond the rank.
+    fn rows(m: &[f64], len: usize) -> (&[f64], &[f64], &[f64]) {
+        let (r0, rest) = m[..MAX_RANK * len].split_at(len);
+        let (r1, r2) = rest.split_at(len);
+        (r0, r1, r2)
     }
 
-    /// `out += P z` (on the block).
-    fn add_p_times(&self, z: &Vector3<f64>, out: &mut [f64]) {
-        let len = self.len;
-        let ob = &mut out[self.offset..self.offset + len];
-        if self.rank == MAX_RANK {
-            // The three columns in one pass (each entry summed in the same order).
-            let (p0, rest) = self.p[..3 * len].split_at(len);
-            let (p1, p2) = rest.split_at(len);
-            let (z0, z1, z2) = (z[0], z[1], z[2]);
-            for (((o, a), b), c) in ob.iter_mut().zip(p0).zip(p1).zip(p2) {
-                let mut x = *o;
-                x += z0 * a;
-                x += z1 * b;
-                x += z2 * c;
-                *o = x;
-            }
-            return;
+    /// `Q x` on the block (zero beyond the rank): the three rows in one pass.
+    fn q_times(&self, x: &[f64]) -> Vector3<f64> {
+        let xb = &x[self.offset..self.offset + self.len];
+        let (q0, q1, q2) = Self::rows(&self.q, self.len);
+        let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+        for (((xi, a), b), c) in xb.iter().zip(q0).zip(q1).zip(q2) {
+            s0 += a * xi;
+            s1 += b * xi;
+            s2 += c * xi;
         }
-        for (k, zk) in z.iter().enumerate().take(self.rank) {
-            let pk = &self.p[k * len..(k + 1) * len];
-            for (o, p) in ob.iter_mut().zip(pk) {
-                *o += zk * p;
-            }
+        Vector3::new(s0, s1, s2)
+    }
+
+    /// `out += P z` (on the block): the three columns in one pass, each entry summed in
+    /// column order.
+    fn add_p_times(&self, z: &Vector3<f64>, out: &mut [f64]) {
+        let ob = &mut out[self.offset..self.offset + self.len];
+        let (p0, p1, p2) = Self::rows(&self.p, self.len);
+        let (z0, z1, z2) = (z[0], z[1], z[2]);
+        for (((o, a), b), c) in ob.iter_mut().zip(p0).zip(p1).zip(p2) {
+            let mut x = *o;
+            x += z0 * a;
+            x += z1 * b;
+            x += z2 * c;
+            *o = x;
         }
     }
 }
@@ -624,8 +613,9 @@ mod tests {
     }
 
     #[test]
-    fn rank_3_products_equal_the_row_by_row_sums_exactly() {
-        // The fused one-pass Q x and x + P z against the plain per-row loops.
+    fn low_rank_products_equal_the_row_by_row_sums_exactly_at_every_rank() {
+        // The one-pass Q x and x + P z against plain per-row loops over the rank's rows,
+        // after a load of a higher rank (stale rows must not count).
         let (n, offset, len) = (20, 4, 11);
         let mut fac = Factors::new(n);
         let mut seed = 7u64;
@@ -635,36 +625,47 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        let p: Vec<f64> = (0..3 * len).map(|_| next()).collect();
-        let q: Vec<f64> = (0..3 * len).map(|_| next()).collect();
-        fac.load(Some(LowRankW {
-            offset,
-            len,
-            rank: 3,
-            p: &p,
-            q: &q,
-        }));
-        let x: Vec<f64> = (0..n).map(|_| next()).collect();
-        let qx = fac.q_times(&x);
-        for k in 0..3 {
-            let mut s = 0.0;
-            for i in 0..len {
-                s += q[k * len + i] * x[offset + i];
-            }
-            assert_eq!(qx[k], s, "row {k}");
-        }
-        let z = Vector3::new(next(), next(), next());
-        let mut out = x.clone();
-        fac.add_p_times(&z, &mut out);
-        for i in 0..n {
-            let mut e = x[i];
-            if (offset..offset + len).contains(&i) {
-                for k in 0..3 {
-                    e += z[k] * p[k * len + i - offset];
+        for rank in [3, 2, 0, 3] {
+            let p: Vec<f64> = (0..3 * len).map(|_| next()).collect();
+            let q: Vec<f64> = (0..3 * len).map(|_| next()).collect();
+            fac.load(Some(LowRankW {
+                offset,
+                len,
+                rank,
+                p: &p,
+                q: &q,
+            }));
+            let x: Vec<f64> = (0..n).map(|_| next()).collect();
+            let qx = fac.q_times(&x);
+            for k in 0..3 {
+                let mut s = 0.0;
+                for i in 0..len {
+                    if k < rank {
+                        s += q[k * len + i] * x[offset + i];
+                    }
                 }
+                assert_eq!(qx[k], s, "rank {rank}, row {k}");
             }
-            assert_eq!(out[i], e, "entry {i}");
+            let z = Vector3::new(next(), next(), next());
+            let mut out = x.clone();
+            fac.add_p_times(&z, &mut out);
+            for i in 0..n {
+                let mut e = x[i];
+                if (offset..offset + len).contains(&i) {
+                    for k in 0..rank {
+                        e += z[k] * p[k * len + i - offset];
+                    }
+                }
+                assert_eq!(out[i], e, "rank {rank}, entry {i}");
+            }
         }
+        // Without a low-rank part nothing is touched.
+        fac.load(None);
+        let x: Vec<f64> = (0..n).map(|_| next()).collect();
+        assert_eq!(fac.q_times(&x), Vector3::zeros());
+        let mut out = x.clone();
+        fac.add_p_times(&Vector3::new(1.0, 2.0, 3.0), &mut out);
+        assert_eq!(out, x);
     }
 
     #[test]
