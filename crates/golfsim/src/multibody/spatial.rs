@@ -313,7 +313,8 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// `(sin x, cos x)` by their Taylor polynomials (through `x^17` and `x^18`, truncation
-/// below 1e-19) for `|x| <= pi/4`, else [`f64::sin_cos`]: within 1 ulp of the library
+/// below 1e-19; through `x^9` and `x^8` for `|x| <= 1/16`) for `|x| <= pi/4`, else
+/// [`f64::sin_cos`]: within 1 ulp of the library
 /// (test `small_angle_sin_cos_is_within_2_ulp_of_the_library`), about a fifth of its cost
 /// for the small rotations of a beam's sections, evaluated tens of times per right-hand
 /// side.
@@ -347,8 +348,17 @@ pub fn sin_cos_small(x: f64) -> (f64, f64) {
     ];
     let x2 = x * x;
     let horner = |c: &[f64]| c.iter().rev().fold(0.0, |acc, &ck| acc * x2 + ck);
+    // Below 1/16 (a beam section's slopes and twist, nearly always) through `x^9` and
+    // `x^8` suffice: the first terms left out, `x^11 / 11!` and `x^10 / 10!`, are below
+    // 3e-20 of the value.
+    if x2 <= SMALL_X2 {
+        return (x + x * x2 * horner(&S[..4]), 1.0 + x2 * horner(&C[..4]));
+    }
     (x + x * x2 * horner(&S), 1.0 + x2 * horner(&C))
 }
+
+/// `(1/16)^2`: where [`sin_cos_small`] switches to its short polynomials.
+const SMALL_X2: f64 = 1.0 / 256.0;
 
 /// Rotation matrix `R(axis, angle)` (Rodrigues) for a unit `axis`.
 #[inline]
@@ -476,6 +486,16 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             worst.0 = worst.0.max((s - s0).abs() / ulp(s0));
             worst.1 = worst.1.max((c - c0).abs() / ulp(c0));
+        }
+        // Densely around the switch to the short polynomials at 1/16.
+        for i in -2_000..=2_000 {
+            let x = 0.0625 * (1.0 + i as f64 * 1e-5);
+            for x in [x, -x] {
+                let (s, c) = sin_cos_small(x);
+                let (s0, c0) = x.sin_cos();
+                worst.0 = worst.0.max((s - s0).abs() / ulp(s0));
+                worst.1 = worst.1.max((c - c0).abs() / ulp(c0));
+            }
         }
         for x in [1e-300, -1e-20, 1e-8, std::f64::consts::FRAC_PI_4] {
             let (s, c) = sin_cos_small(x);
