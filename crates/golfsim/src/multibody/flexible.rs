@@ -95,6 +95,10 @@ pub struct PoseKinematics {
     pub angular_bias: Vec<Vector3<f64>>,
     /// Velocity-product origin accelerations.
     pub linear_bias: Vec<Vector3<f64>>,
+    /// Scratch of `2 n_e` numbers for the body's own closed-form kinematics (the Ritz beam's
+    /// per-section gradients), so that it needs neither an allocation nor a large zeroed
+    /// array per section.
+    pub work: Vec<f64>,
     eta: Vec<Dual2>,
     poses: Vec<DualPose>,
 }
@@ -116,6 +120,7 @@ impl PoseKinematics {
             angular_bias: vec![z; np],
             linear_bias: vec![z; np],
             eta: vec![Dual2::default(); n_e],
+            work: vec![0.0; 2 * n_e],
             poses: vec![DualPose::default(); np],
         }
     }

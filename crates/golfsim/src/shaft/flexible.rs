@@ -217,6 +217,7 @@ impl RitzFlexibleBody {
         eta: &[f64],
         eta_dot: &[f64],
         k: usize,
+        work: &mut [f64],
         out: &mut PoseKinematics,
     ) {
         let [_, ov, ow, _] = self.offsets;
@@ -235,11 +236,12 @@ impl RitzFlexibleBody {
         // The bend-twist term: the section turns by phi - w^T C v about its axis, so that
         // its torsion curvature (e1 of R^T R') is phi' and GJ phi'^2 / 2 its exact energy.
         // `corr[j]`: its gradient (C v at the w coordinates, C^T w at the v coordinates).
-        let mut corr = [0.0; 4 * MAXN];
-        let mut c_bias = 0.0;
         // Foreshortening s_f, its gradient `grad[j]` (H v, H w at the bending coordinates),
-        // and eta'^T H eta'.
-        let mut grad = [0.0; 4 * MAXN];
+        // and eta'^T H eta'. Both gradients live in the scratch `work` (`2 n` numbers).
+        let (corr, grad) = work[..2 * n].split_at_mut(n);
+        corr.fill(0.0);
+        grad.fill(0.0);
+        let mut c_bias = 0.0;
         let (mut fore, mut fore_dd) = (0.0, 0.0);
         if self.foreshortening {
             for kw in 0..nw {
@@ -391,13 +393,15 @@ impl FlexibleBody for RitzFlexibleBody {
     }
     fn kinematics(&self, eta: &[f64], eta_dot: &[f64], out: &mut PoseKinematics) -> bool {
         let nq = self.points.len() - 1;
+        let mut work = std::mem::take(&mut out.work);
         for k in 0..nq {
-            self.section_kinematics(&self.points[k], eta, eta_dot, k, out);
+            self.section_kinematics(&self.points[k], eta, eta_dot, k, &mut work, out);
         }
         // The tip section (the hosel-entry attachment, pose nq + 2) first; the hosel stub
         // (pose nq + 1) rides on it at `hosel_stub_offset e1`.
         let tip = nq + 2;
-        self.section_kinematics(&self.points[nq], eta, eta_dot, tip, out);
+        self.section_kinematics(&self.points[nq], eta, eta_dot, tip, &mut work, out);
+        out.work = work;
         let n = self.n;
         let butt = nq;
         out.rotation[butt] = Matrix3::identity();
