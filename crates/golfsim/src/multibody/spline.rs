@@ -92,13 +92,14 @@ impl CubicSpline {
         if t >= self.times[n - 1] {
             return Place::After;
         }
-        match self
+        let k = match self
             .times
             .binary_search_by(|probe| probe.partial_cmp(&t).expect("finite"))
         {
-            Ok(i) => Place::Segment(i.min(n - 2)),
-            Err(i) => Place::Segment(i - 1),
-        }
+            Ok(i) => i.min(n - 2),
+            Err(i) => i - 1,
+        };
+        Place::Segment(k, self.weights(k, t))
     }
 
     /// [`evaluate`](Self::evaluate) at a place found by [`locate`](Self::locate) on these
@@ -106,34 +107,64 @@ impl CubicSpline {
     fn evaluate_at(&self, place: Place, t: f64) -> (f64, f64, f64) {
         let n = self.times.len();
         let (k, tk, yk) = match place {
-            Place::Segment(k) => return self.segment(k, t),
+            Place::Segment(k, w) => return self.segment(k, &w),
             Place::Before => (0, self.times[0], self.values[0]),
             Place::After => (n - 2, self.times[n - 1], self.values[n - 1]),
         };
-        let (_, slope, _) = self.segment(k, tk);
+        let (_, slope, _) = self.segment(k, &self.weights(k, tk));
         (yk + slope * (t - tk), slope, 0.0)
     }
 
-    fn segment(&self, k: usize, t: f64) -> (f64, f64, f64) {
+    /// The weights of segment `k` at `t`, which depend on the knots alone.
+    fn weights(&self, k: usize, t: f64) -> Weights {
         let h = self.times[k + 1] - self.times[k];
         let a = (self.times[k + 1] - t) / h;
         let b = (t - self.times[k]) / h;
+        Weights {
+            h,
+            a,
+            b,
+            c0: a * a * a - a,
+            c1: b * b * b - b,
+            d0: (3.0 * a * a - 1.0) / 6.0 * h,
+            d1: (3.0 * b * b - 1.0) / 6.0 * h,
+        }
+    }
+
+    fn segment(&self, k: usize, w: &Weights) -> (f64, f64, f64) {
         let (y0, y1) = (self.values[k], self.values[k + 1]);
         let (m0, m1) = (self.second[k], self.second[k + 1]);
-        let y = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let dy =
-            (y1 - y0) / h - (3.0 * a * a - 1.0) / 6.0 * h * m0 + (3.0 * b * b - 1.0) / 6.0 * h * m1;
-        let ddy = a * m0 + b * m1;
+        let h = w.h;
+        let y = w.a * y0 + w.b * y1 + (w.c0 * m0 + w.c1 * m1) * h * h / 6.0;
+        let dy = (y1 - y0) / h - w.d0 * m0 + w.d1 * m1;
+        let ddy = w.a * m0 + w.b * m1;
         (y, dy, ddy)
     }
 }
 
 /// Where a time falls on a spline's knots.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Place {
     Before,
     After,
-    Segment(usize),
+    /// In segment `k`, with its weights at the time (the same for every spline on these
+    /// knots, so a pose's six splines compute them once).
+    Segment(usize, Weights),
+}
+
+/// The cubic segment's weights at a time: `h = t_k+1 - t_k`, `a = (t_k+1 - t) / h`,
+/// `b = (t - t_k) / h`, `c0 = a^3 - a`, `c1 = b^3 - b`, `d0 = (3 a^2 - 1) h / 6`,
+/// `d1 = (3 b^2 - 1) h / 6` (each in the order the segment's formulas had them, so the
+/// values are the same).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Weights {
+    h: f64,
+    a: f64,
+    b: f64,
+    c0: f64,
+    c1: f64,
+    d0: f64,
+    d1: f64,
 }
 
 /// A pose as a smooth function of time: position, orientation and their first two derivatives,
