@@ -416,12 +416,23 @@ impl Inertia {
         }
     }
     /// From mass, centre of mass `c` and inertia `I_c` about the centre of mass.
+    /// The parallel-axis term `m (|c|^2 1 - c c^T)` is written out entry by entry, in the
+    /// order of the matrix expression (the same numbers, without its temporaries; the
+    /// flexible bodies call this for every mass element).
+    #[inline]
     pub fn from_com(mass: f64, com: &Vector3<f64>, inertia_about_com: &Matrix3<f64>) -> Self {
-        let parallel = mass * (Matrix3::identity() * com.dot(com) - com * com.transpose());
+        let d = com.dot(com);
+        let mut rotational = *inertia_about_com;
+        for j in 0..3 {
+            for i in 0..3 {
+                let diagonal = if i == j { d } else { 0.0 };
+                rotational[(i, j)] += mass * (diagonal - com[i] * com[j]);
+            }
+        }
         Self {
             mass,
             first_moment: com * mass,
-            rotational: inertia_about_com + parallel,
+            rotational,
         }
     }
     /// `I v`: the momentum of a body moving with `v`.
