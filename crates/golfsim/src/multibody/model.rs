@@ -110,10 +110,11 @@ impl JointModel {
     }
 
     /// Writes the motion subspace of a joint whose subspace does not depend on `q` (revolute,
-    /// prismatic, fixed, spherical, free) into `subspace` and returns true; false (nothing
-    /// written) for the others. A scratch holds these columns from its creation on, so the
-    /// kinematics need not rewrite them at every evaluation.
-    pub fn constant_subspace_into(&self, subspace: &mut [Motion; 6]) -> bool {
+    /// prismatic, fixed, spherical, free) into `subspace`; writes nothing for the others
+    /// (universal, spherical in the parent frame, prescribed), whose columns
+    /// [`Self::calc_varying_into`] writes. A scratch holds these columns from its creation
+    /// on, so the kinematics need not rewrite them at every evaluation.
+    pub fn constant_subspace_into(&self, subspace: &mut [Motion; 6]) {
         match self {
             JointModel::Revolute { axis } => subspace[0] = Motion::new(*axis, Vector3::zeros()),
             JointModel::Prismatic { axis } => subspace[0] = Motion::new(Vector3::zeros(), *axis),
@@ -131,9 +132,8 @@ impl JointModel {
             }
             JointModel::Universal { .. }
             | JointModel::SphericalParentFrame
-            | JointModel::Prescribed(_) => return false,
+            | JointModel::Prescribed(_) => {}
         }
-        true
     }
 
     /// [`Self::calc_into`] for a `subspace` that already holds the constant columns

@@ -115,7 +115,8 @@ impl CubicSpline {
         (yk + slope * (t - tk), slope, 0.0)
     }
 
-    /// The weights of segment `k` at `t`, which depend on the knots alone.
+    /// The weights of segment `k` at `t`: they depend on the knots and `t`, not on the
+    /// values, so every spline on these knots can use them.
     fn weights(&self, k: usize, t: f64) -> Weights {
         let h = self.times[k + 1] - self.times[k];
         let a = (self.times[k + 1] - t) / h;
