@@ -255,6 +255,7 @@ fn ltl_factor_coordinates(
     order_desc: &[usize],
 ) -> Result<(), usize> {
     // Element (i, j), j an ancestor of i or i itself, at i + j * ld.
+    let mut row = [0.0; MAX_CHAIN_ROW];
     for &k in order_desc {
         let d = h[k + k * ld];
         if d.is_nan() || d <= 0.0 || d.is_infinite() {
@@ -263,10 +264,16 @@ fn ltl_factor_coordinates(
         let d = d.sqrt();
         h[k + k * ld] = d;
         let inv = 1.0 / d;
-        let mut i = parent[k];
-        while i != NO_PARENT {
-            h[k + i * ld] *= inv;
-            i = parent[i];
+        if let Some(r) = chain_root(parent, k) {
+            if factor_chain_row(h, ld, k, r, inv, &mut row) {
+                continue;
+            }
+        } else {
+            let mut i = parent[k];
+            while i != NO_PARENT {
+                h[k + i * ld] *= inv;
+                i = parent[i];
+            }
         }
         let mut i = parent[k];
         while i != NO_PARENT {
@@ -282,6 +289,61 @@ fn ltl_factor_coordinates(
         }
     }
     Ok(())
+}
+
+/// The longest row [`factor_chain_row`] takes (longer ones walk the tree).
+const MAX_CHAIN_ROW: usize = 64;
+
+/// `Some(r)` if the ancestors of `k` are exactly `k - 1, k - 2, .., r` (a chain numbered
+/// in order, as a multi-coordinate joint and a flexible body's coordinates are), `r < k`
+/// and the row fits [`MAX_CHAIN_ROW`]; else `None`.
+fn chain_root(parent: &[usize], k: usize) -> Option<usize> {
+    let mut i = k;
+    while parent[i] != NO_PARENT {
+        if parent[i] + 1 != i {
+            return None;
+        }
+        i = parent[i];
+    }
+    (i < k && k - i <= MAX_CHAIN_ROW).then_some(i)
+}
+
+/// One step of [`ltl_factor_coordinates`] for a coordinate `k` whose ancestors are the
+/// chain `r..k`: row `k` is scaled by `inv` (into `row` too), then, if none of its entries
+/// is zero, the update `h(i, j) -= l(k, i) l(k, j)` runs down the columns `j` of the chain
+/// (contiguous in memory) instead of along the rows. Each entry gets the same product and
+/// the same subtraction as in the walk up the tree, so the factor is the same to the bit.
+/// Returns false (the update not done) if an entry is zero: the walk skips those rows, and
+/// subtracting `0 l(k, j)` could flip the sign of a zero.
+fn factor_chain_row(
+    h: &mut [f64],
+    ld: usize,
+    k: usize,
+    r: usize,
+    inv: f64,
+    row: &mut [f64; MAX_CHAIN_ROW],
+) -> bool {
+    let n = k - r;
+    let row = &mut row[..n];
+    let mut any_zero = false;
+    for (c, x) in row.iter_mut().enumerate() {
+        let e = &mut h[k + (r + c) * ld];
+        *e *= inv;
+        *x = *e;
+        any_zero |= *e == 0.0;
+    }
+    if any_zero {
+        return false;
+    }
+    for (c, &lkj) in row.iter().enumerate() {
+        let j = r + c;
+        // Column j, rows j..k: h(i, j) -= l(k, i) l(k, j), l(k, i) = row[i - r].
+        let column = &mut h[j + j * ld..k + j * ld];
+        for (x, &lki) in column.iter_mut().zip(&row[c..]) {
+            *x -= lki * lkj;
+        }
+    }
+    true
 }
 
 /// Solve `L^T L x = b` in place (`x` holds `b` on entry), with `l` from [`ltl_factor`] and
@@ -642,6 +704,106 @@ pub fn pseudo_inverse_solve(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The factorisation by the walk up the tree alone (the algorithm before the chain
+    /// path): the reference for `chain_rows_factor_to_the_bit_of_the_tree_walk`.
+    fn ltl_by_the_walk(a: &mut DMatrix<f64>, parent: &[usize]) {
+        let ld = a.nrows();
+        let h = a.as_mut_slice();
+        for k in (0..parent.len()).rev() {
+            let d = h[k + k * ld].sqrt();
+            h[k + k * ld] = d;
+            let inv = 1.0 / d;
+            let mut i = parent[k];
+            while i != NO_PARENT {
+                h[k + i * ld] *= inv;
+                i = parent[i];
+            }
+            let mut i = parent[k];
+            while i != NO_PARENT {
+                let lki = h[k + i * ld];
+                if lki != 0.0 {
+                    let mut j = i;
+                    while j != NO_PARENT {
+                        h[i + j * ld] -= lki * h[k + j * ld];
+                        j = parent[j];
+                    }
+                }
+                i = parent[i];
+            }
+        }
+    }
+
+    #[test]
+    fn chain_rows_factor_to_the_bit_of_the_tree_walk() {
+        // A free grip (6), a flexible body's 18 coordinates on it (one chain of 24, as the
+        // full club), a branch of 3 off coordinate 5 and a second root with a chain of 9
+        // (the ball); entries of a dense SPD matrix on the tree's pattern, some zero in the
+        // rows (the walk skips those; the chain path must hand them back to it).
+        let mut parent: Vec<usize> = (0..24)
+            .map(|k: usize| k.checked_sub(1).unwrap_or(NO_PARENT))
+            .collect();
+        parent.extend([5, 24, 25]);
+        parent.push(NO_PARENT);
+        parent.extend(27..35);
+        let n = parent.len();
+        let ancestor = |i: usize, j: usize| {
+            let mut k = i;
+            while k != NO_PARENT {
+                if k == j {
+                    return true;
+                }
+                k = parent[k];
+            }
+            false
+        };
+        for zeros in [false, true] {
+            // Symmetric entries on the pattern, diagonally dominant (so positive definite).
+            let mut a = DMatrix::zeros(n, n);
+            for i in 0..n {
+                for j in 0..n {
+                    if i == j {
+                        a[(i, j)] = 2.0 + 0.4 * n as f64 + 0.01 * i as f64;
+                    } else if ancestor(i, j) || ancestor(j, i) {
+                        a[(i, j)] = 0.4 * (((i + j) * 7 + (i * j) % 5) % 11) as f64 / 11.0 - 0.1;
+                    }
+                }
+            }
+            if zeros {
+                // In the first rows of the two chains to be factored (nothing has updated
+                // them yet), so the zeros are there when their rows are reached.
+                for (i, j) in [(23, 3), (3, 23), (35, 30), (30, 35)] {
+                    a[(i, j)] = 0.0;
+                }
+            }
+            let mut walk = a.clone();
+            ltl_by_the_walk(&mut walk, &parent);
+            let mut fast = a.clone();
+            ltl_in_place(&mut fast, &parent).unwrap();
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(
+                        fast[(i, j)].to_bits(),
+                        walk[(i, j)].to_bits(),
+                        "zeros {zeros}: ({i}, {j}) {} vs {}",
+                        fast[(i, j)],
+                        walk[(i, j)]
+                    );
+                }
+            }
+            // And it is a factor: L^T L = A on the pattern, 1e-12.
+            let mut lower = DMatrix::zeros(n, n);
+            for i in 0..n {
+                for j in 0..n {
+                    if i == j || ancestor(i, j) {
+                        lower[(i, j)] = fast[(i, j)];
+                    }
+                }
+            }
+            let r = lower.transpose() * &lower - &a;
+            assert!(r.amax() < 1e-12, "zeros {zeros}: residual {:e}", r.amax());
+        }
+    }
 
     #[test]
     fn jacobi_eigen_reconstructs_matrix_to_1e_13_and_pseudo_inverse_handles_rank_2() {

@@ -102,7 +102,8 @@ impl DenseW {
     pub fn solve(&mut self, h_gamma: f64, bv: &mut [f64]) {
         if self.h_gamma != h_gamma {
             self.lu.as_mut_slice().copy_from_slice(self.mass.as_slice());
-            for (l, st) in self.lu.iter_mut().zip(self.stiff.iter()) {
+            let lu = self.lu.as_mut_slice();
+            for (l, st) in lu.iter_mut().zip(self.stiff.as_slice()) {
                 *l += h_gamma * st;
             }
             self.ok = crate::ode::lu::factor(&mut self.lu, &mut self.pivots);
