@@ -1,5 +1,6 @@
 //! The `golfsim` command-line tool: parse, load, call the library, print.
 
+mod cpu;
 mod drive_cmd;
 mod experiment_cmd;
 mod export_cmd;
@@ -110,6 +111,10 @@ pub fn quantity(q: Quantity) -> impl Fn(&str) -> Result<f64, String> + Clone + S
 }
 
 fn main() -> ExitCode {
+    if let Err(message) = cpu::check() {
+        eprintln!("error: {message}");
+        return ExitCode::from(2);
+    }
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
         .with_env_filter(

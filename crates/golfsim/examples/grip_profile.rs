@@ -1,6 +1,7 @@
 //! One grip-driven swing of the shipped example grip motion with the default club and a
 //! chosen Ritz count, repeated: solver statistics and wall time per swing (for callgrind and
-//! quick comparisons; the criterion numbers are in `benches/grip_driven.rs`).
+//! quick comparisons; the criterion numbers are in `benches/grip_driven.rs`). For callgrind,
+//! build it portable, as `examples/impact_profile.rs` says.
 //!
 //! `RTOL=1e-4 SAMPLE_DT=2e-3 METHOD=dp45|sdirk4|ros34pw2 cargo run --release --example grip_profile -- [uABCD] [repeats]`
 use std::time::Instant;

@@ -6,7 +6,10 @@
 //! segment-chain full club, `CLUB=ritz [COUNTS=uABCD]` the flexible one (`FLEX_METHOD`,
 //! `FLEX_RTOL`, `FLEX_ATOL` its integration), `MU` and `VTR` override the friction
 //! coefficient and transition velocity (studies only). Instruction counts that hold under
-//! load: `valgrind --tool=callgrind target/release/examples/impact_profile 20`.
+//! load: `valgrind --tool=callgrind target/portable/release/examples/impact_profile 20`, on a
+//! portable build (`RUSTFLAGS="-C target-cpu=x86-64" CARGO_TARGET_DIR=target/portable cargo
+//! build --release --example impact_profile`): valgrind 3.19 does not decode every
+//! instruction of the default x86-64-v3 build (`.cargo/config.toml`).
 
 use golfsim::ball::BallParams;
 use golfsim::club::HeadParams;
