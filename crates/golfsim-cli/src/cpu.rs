@@ -2,11 +2,13 @@
 //!
 //! `.cargo/config.toml` builds for x86-64-v3. Started on an older CPU, such a binary would
 //! die at its first AVX2 instruction with "illegal instruction"; [`check`] reads the CPU's
-//! feature flags first and says what is missing and how to rebuild.
+//! feature flags first and says what is missing and how to rebuild. The decoding exists only
+//! in such builds (and the tests): a portable or non-x86 build has nothing to check.
 
 /// The x86-64-v3 features above the baseline (x86-64-v2's and v3's) in leaves 1 and 7, as
 /// `(name, CPUID register, bit)`: `Leaf1Ecx` is leaf 1's ECX, `Leaf7Ebx` leaf 7 (sub-leaf
 /// 0)'s EBX. The two in leaf 0x8000_0001 are [`EXT_FEATURES`].
+#[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 const V3_FEATURES: [(&str, Register, u32); 14] = [
     ("sse3", Register::Leaf1Ecx, 0),
     ("ssse3", Register::Leaf1Ecx, 9),
@@ -25,8 +27,10 @@ const V3_FEATURES: [(&str, Register, u32); 14] = [
 ];
 
 /// `lzcnt` (AMD's ABM bit) and `lahf` in 64-bit mode, in leaf 0x8000_0001's ECX.
+#[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 const EXT_FEATURES: [(&str, u32); 2] = [("lahf", 0), ("lzcnt", 5)];
 
+#[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 #[derive(Clone, Copy)]
 enum Register {
     Leaf1Ecx,
@@ -34,6 +38,7 @@ enum Register {
 }
 
 /// The names of the x86-64-v3 features whose bits are clear in the three CPUID registers.
+#[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 pub fn missing_features(leaf1_ecx: u32, leaf7_ebx: u32, ext_ecx: u32) -> Vec<&'static str> {
     let set = |value: u32, bit: u32| value >> bit & 1 == 1;
     let mut missing: Vec<&'static str> = V3_FEATURES
