@@ -5,11 +5,10 @@
 //! feature flags first and says what is missing and how to rebuild. The decoding exists only
 //! in such builds (and the tests): a portable or non-x86 build has nothing to check.
 
-/// The x86-64-v3 features above the baseline (x86-64-v2's and v3's) in leaves 1 and 7, as
-/// `(name, CPUID register, bit)`: `Leaf1Ecx` is leaf 1's ECX, `Leaf7Ebx` leaf 7 (sub-leaf
-/// 0)'s EBX. The two in leaf 0x8000_0001 are [`EXT_FEATURES`].
+/// The x86-64-v3 features above the baseline (x86-64-v2's and v3's), as `(name, CPUID
+/// register, bit)`.
 #[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
-const V3_FEATURES: [(&str, Register, u32); 14] = [
+const V3_FEATURES: [(&str, Register, u32); 16] = [
     ("sse3", Register::Leaf1Ecx, 0),
     ("ssse3", Register::Leaf1Ecx, 9),
     ("fma", Register::Leaf1Ecx, 12),
@@ -24,41 +23,35 @@ const V3_FEATURES: [(&str, Register, u32); 14] = [
     ("bmi1", Register::Leaf7Ebx, 3),
     ("avx2", Register::Leaf7Ebx, 5),
     ("bmi2", Register::Leaf7Ebx, 8),
+    // `lahf` in 64-bit mode and `lzcnt` (AMD's ABM bit).
+    ("lahf", Register::ExtEcx, 0),
+    ("lzcnt", Register::ExtEcx, 5),
 ];
 
-/// `lzcnt` (AMD's ABM bit) and `lahf` in 64-bit mode, in leaf 0x8000_0001's ECX.
-#[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
-const EXT_FEATURES: [(&str, u32); 2] = [("lahf", 0), ("lzcnt", 5)];
-
+/// A CPUID output register: leaf 1's ECX, leaf 7 (sub-leaf 0)'s EBX, leaf 0x8000_0001's ECX.
 #[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 #[derive(Clone, Copy)]
 enum Register {
     Leaf1Ecx,
     Leaf7Ebx,
+    ExtEcx,
 }
 
 /// The names of the x86-64-v3 features whose bits are clear in the three CPUID registers.
 #[cfg(any(test, all(target_arch = "x86_64", target_feature = "avx2")))]
 pub fn missing_features(leaf1_ecx: u32, leaf7_ebx: u32, ext_ecx: u32) -> Vec<&'static str> {
-    let set = |value: u32, bit: u32| value >> bit & 1 == 1;
-    let mut missing: Vec<&'static str> = V3_FEATURES
+    V3_FEATURES
         .iter()
         .filter(|(_, register, bit)| {
             let value = match register {
                 Register::Leaf1Ecx => leaf1_ecx,
                 Register::Leaf7Ebx => leaf7_ebx,
+                Register::ExtEcx => ext_ecx,
             };
-            !set(value, *bit)
+            value >> bit & 1 == 0
         })
         .map(|(name, _, _)| *name)
-        .collect();
-    missing.extend(
-        EXT_FEATURES
-            .iter()
-            .filter(|(_, bit)| !set(ext_ecx, *bit))
-            .map(|(name, _)| *name),
-    );
-    missing
+        .collect()
 }
 
 /// Ok if this CPU has every x86-64-v3 feature (or the binary was built without them); else

@@ -86,6 +86,8 @@ pub struct MassTree {
     /// The coordinates to factorise at each evaluation, in decreasing order (the others are
     /// constant).
     pub variable_desc: Vec<usize>,
+    /// [`chain_root`] of each coordinate, from `parent` once (the factor's chain rows).
+    chain_roots: Vec<Option<usize>>,
     /// The constant coordinates' blocks with their inverses, once
     /// [`set_constant_inverses`](Self::set_constant_inverses) has run: the full solve
     /// [`ltl_solve_in_place`] then multiplies by these instead of substituting through them.
@@ -150,6 +152,7 @@ impl MassTree {
     pub fn new(parent: Vec<usize>, constant: &[bool]) -> Self {
         let variable_desc = (0..parent.len()).rev().filter(|&k| !constant[k]).collect();
         Self {
+            chain_roots: chain_roots(&parent),
             parent,
             variable_desc,
             blocks: Vec::new(),
@@ -237,7 +240,7 @@ pub fn ltl_factor(m: &DMatrix<f64>, l: &mut DMatrix<f64>, tree: &MassTree) -> Re
             i = parent[i];
         }
     }
-    ltl_factor_coordinates(h, ld, parent, &tree.variable_desc)
+    ltl_factor_coordinates(h, ld, parent, &tree.chain_roots, &tree.variable_desc)
 }
 
 /// Factor `M = L^T L` in place on all coordinates of `tree` (the tests' reference).
@@ -245,13 +248,16 @@ pub fn ltl_factor(m: &DMatrix<f64>, l: &mut DMatrix<f64>, tree: &MassTree) -> Re
 pub fn ltl_in_place(a: &mut DMatrix<f64>, parent: &[usize]) -> Result<(), usize> {
     let ld = a.nrows();
     let order: Vec<usize> = (0..parent.len()).rev().collect();
-    ltl_factor_coordinates(a.as_mut_slice(), ld, parent, &order)
+    ltl_factor_coordinates(a.as_mut_slice(), ld, parent, &chain_roots(parent), &order)
 }
 
+/// The factorisation of the coordinates `order_desc`. `chain_roots[k]` ([`chain_root`], or
+/// `None` to walk the tree) selects the column-wise update of [`factor_chain_row`].
 fn ltl_factor_coordinates(
     h: &mut [f64],
     ld: usize,
     parent: &[usize],
+    chain_roots: &[Option<usize>],
     order_desc: &[usize],
 ) -> Result<(), usize> {
     // Element (i, j), j an ancestor of i or i itself, at i + j * ld.
@@ -264,7 +270,7 @@ fn ltl_factor_coordinates(
         let d = d.sqrt();
         h[k + k * ld] = d;
         let inv = 1.0 / d;
-        if let Some(r) = chain_root(parent, k) {
+        if let Some(r) = chain_roots[k] {
             if factor_chain_row(h, ld, k, r, inv, &mut row) {
                 continue;
             }
@@ -293,6 +299,11 @@ fn ltl_factor_coordinates(
 
 /// The longest row [`factor_chain_row`] takes (longer ones walk the tree).
 const MAX_CHAIN_ROW: usize = 64;
+
+/// [`chain_root`] of every coordinate.
+fn chain_roots(parent: &[usize]) -> Vec<Option<usize>> {
+    (0..parent.len()).map(|k| chain_root(parent, k)).collect()
+}
 
 /// `Some(r)` if the ancestors of `k` are exactly `k - 1, k - 2, .., r` (a chain numbered
 /// in order, as a multi-coordinate joint and a flexible body's coordinates are), `r < k`
@@ -705,41 +716,20 @@ pub fn pseudo_inverse_solve(
 mod tests {
     use super::*;
 
-    /// The factorisation by the walk up the tree alone (the algorithm before the chain
-    /// path): the reference for `chain_rows_factor_to_the_bit_of_the_tree_walk`.
+    /// The factorisation by the walk up the tree alone (every chain root `None`): the
+    /// reference for `chain_rows_factor_to_the_bit_of_the_tree_walk`.
     fn ltl_by_the_walk(a: &mut DMatrix<f64>, parent: &[usize]) {
-        let ld = a.nrows();
-        let h = a.as_mut_slice();
-        for k in (0..parent.len()).rev() {
-            let d = h[k + k * ld].sqrt();
-            h[k + k * ld] = d;
-            let inv = 1.0 / d;
-            let mut i = parent[k];
-            while i != NO_PARENT {
-                h[k + i * ld] *= inv;
-                i = parent[i];
-            }
-            let mut i = parent[k];
-            while i != NO_PARENT {
-                let lki = h[k + i * ld];
-                if lki != 0.0 {
-                    let mut j = i;
-                    while j != NO_PARENT {
-                        h[i + j * ld] -= lki * h[k + j * ld];
-                        j = parent[j];
-                    }
-                }
-                i = parent[i];
-            }
-        }
+        let (ld, n) = (a.nrows(), parent.len());
+        let order: Vec<usize> = (0..n).rev().collect();
+        ltl_factor_coordinates(a.as_mut_slice(), ld, parent, &vec![None; n], &order).unwrap();
     }
 
     #[test]
     fn chain_rows_factor_to_the_bit_of_the_tree_walk() {
         // A free grip (6), a flexible body's 18 coordinates on it (one chain of 24, as the
         // full club), a branch of 3 off coordinate 5 and a second root with a chain of 9
-        // (the ball); entries of a dense SPD matrix on the tree's pattern, some zero in the
-        // rows (the walk skips those; the chain path must hand them back to it).
+        // (the ball); entries of a dense SPD matrix on the tree's pattern, with and without
+        // zeros in the first rows factored (rows that the chain path hands back to the walk).
         let mut parent: Vec<usize> = (0..24)
             .map(|k: usize| k.checked_sub(1).unwrap_or(NO_PARENT))
             .collect();
@@ -802,6 +792,22 @@ mod tests {
             }
             let r = lower.transpose() * &lower - &a;
             assert!(r.amax() < 1e-12, "zeros {zeros}: residual {:e}", r.amax());
+        }
+    }
+
+    #[test]
+    fn a_chain_row_with_a_zero_goes_back_to_the_walk_and_keeps_the_sign_of_zero() {
+        // A chain of 3 with M(2, 1) = 0 and M(1, 0) = -0: the walk skips row 1 at k = 2 and
+        // L(1, 0) stays -0; the column update would subtract 0 L(2, 0) = -0 and make it +0.
+        let parent = [NO_PARENT, 0, 1];
+        let a = DMatrix::from_row_slice(3, 3, &[4.0, -0.0, -1.0, -0.0, 4.0, 0.0, -1.0, 0.0, 4.0]);
+        let mut walk = a.clone();
+        ltl_by_the_walk(&mut walk, &parent);
+        let mut fast = a.clone();
+        ltl_in_place(&mut fast, &parent).unwrap();
+        assert_eq!(walk[(1, 0)].to_bits(), (-0.0f64).to_bits());
+        for (x, y) in fast.iter().zip(walk.iter()) {
+            assert_eq!(x.to_bits(), y.to_bits(), "{fast} vs {walk}");
         }
     }
 

@@ -101,8 +101,8 @@ impl DenseW {
     /// `b_v <- (M + h gamma S)^-1 M b_v`; leaves `b_v` as it is if the matrix is singular.
     pub fn solve(&mut self, h_gamma: f64, bv: &mut [f64]) {
         if self.h_gamma != h_gamma {
-            self.lu.as_mut_slice().copy_from_slice(self.mass.as_slice());
             let lu = self.lu.as_mut_slice();
+            lu.copy_from_slice(self.mass.as_slice());
             for (l, st) in lu.iter_mut().zip(self.stiff.as_slice()) {
                 *l += h_gamma * st;
             }
