@@ -716,6 +716,18 @@ pub fn pseudo_inverse_solve(
 mod tests {
     use super::*;
 
+    /// Whether `j` is `i` or one of its ancestors.
+    fn is_ancestor(parent: &[usize], i: usize, j: usize) -> bool {
+        let mut k = i;
+        while k != NO_PARENT {
+            if k == j {
+                return true;
+            }
+            k = parent[k];
+        }
+        false
+    }
+
     /// The factorisation by the walk up the tree alone (every chain root `None`): the
     /// reference for `chain_rows_factor_to_the_bit_of_the_tree_walk`.
     fn ltl_by_the_walk(a: &mut DMatrix<f64>, parent: &[usize]) {
@@ -737,16 +749,7 @@ mod tests {
         parent.push(NO_PARENT);
         parent.extend(27..35);
         let n = parent.len();
-        let ancestor = |i: usize, j: usize| {
-            let mut k = i;
-            while k != NO_PARENT {
-                if k == j {
-                    return true;
-                }
-                k = parent[k];
-            }
-            false
-        };
+        let ancestor = |i: usize, j: usize| is_ancestor(&parent, i, j);
         for zeros in [false, true] {
             // Symmetric entries on the pattern, diagonally dominant (so positive definite).
             let mut a = DMatrix::zeros(n, n);
@@ -885,16 +888,7 @@ mod tests {
         // third tree.
         let parent = [NO_PARENT, 0, 1, 0, 3, NO_PARENT, NO_PARENT, 6];
         let n = parent.len();
-        let ancestor = |i: usize, j: usize| {
-            let mut k = i;
-            while k != NO_PARENT {
-                if k == j {
-                    return true;
-                }
-                k = parent[k];
-            }
-            false
-        };
+        let ancestor = |i: usize, j: usize| is_ancestor(&parent, i, j);
         // A = B B^T + 6 I restricted to the branch pattern (still SPD: a tree-structured
         // mass matrix is built the same way in CRBA); fill by a symmetric formula.
         let mut a0 = DMatrix::zeros(n, n);
