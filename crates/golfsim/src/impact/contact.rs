@@ -213,6 +213,57 @@ pub fn rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     }
 }
 
+/// `1 / (2k + 1)`, `k = 0 ..= 6`: the series `atan(x) / x = sum_k (-1)^k x^(2k) / (2k + 1)`
+/// through `x^12`, as [`rotation_vector_of_coordinates`] uses it.
+const ATAN_SERIES: [f64; 7] = [
+    1.0,
+    1.0 / 3.0,
+    1.0 / 5.0,
+    1.0 / 7.0,
+    1.0 / 9.0,
+    1.0 / 11.0,
+    1.0 / 13.0,
+];
+
+/// The largest `x^2 = tan^2(angle / 2)` of the series (`x <= 1/16`, angles below 7.2 deg).
+const ATAN_SERIES_MAX_X2: f64 = 1.0 / 256.0;
+
+/// The rotation vector of the rotation whose quaternion coordinates are `q = (w, x, y, z)`,
+/// of any positive norm (the joint coordinates of an integration, which drift off the unit
+/// sphere): the angle and axis do not depend on the norm, so nothing is normalised.
+///
+/// `2 atan2(s, w) / s` times the vector part (`s` its length, both signs of `q` giving the
+/// same rotation) is, for `w > 0` and `x = s / w`, `(2 / w) atan(x) / x` times it, and
+/// `atan(x) / x = sum_k (-1)^k x^(2k) / (2k + 1)`. For `x^2 <= 1/256` the series through `k = 6`
+/// leaves out less than `(1/256)^7 / 15 < 1e-18` of the value, and needs neither the square
+/// root nor `atan2`: about a fifth of the cost of [`rotation_vector`] for the small rotations
+/// of the ball's cover on its core (test
+/// `rotation_vector_of_coordinates_agrees_with_the_library_route_to_4_ulp`, and
+/// `the_atan_series_leaves_out_under_1e_18_of_its_value`). Beyond it,
+/// `atan2`.
+#[inline]
+pub fn rotation_vector_of_coordinates(q: &[f64]) -> Vector3<f64> {
+    let (w, v) = if q[0] < 0.0 {
+        (-q[0], Vector3::new(-q[1], -q[2], -q[3]))
+    } else {
+        (q[0], Vector3::new(q[1], q[2], q[3]))
+    };
+    let s2 = v.norm_squared();
+    if s2 <= w * w * ATAN_SERIES_MAX_X2 {
+        let x2 = s2 / (w * w);
+        // Horner on 1 - x^2/3 + x^4/5 - .. + x^12/13.
+        let (last, rest) = ATAN_SERIES.split_last().expect("terms");
+        let mut series = *last;
+        for c in rest.iter().rev() {
+            series = c - x2 * series;
+        }
+        v * (2.0 / w * series)
+    } else {
+        let s = s2.sqrt();
+        v * (2.0 * s.atan2(w) / s)
+    }
+}
+
 /// The cover-core spring-damper's moment on the cover [N m] (the core gets its negative):
 /// `-k_b theta - c_b (w_cover - w_core)`, with `theta` the rotation vector of the cover
 /// relative to the core in world components (that of `q_W_cover q_W_core^-1`).
@@ -414,6 +465,60 @@ mod tests {
         );
         assert!(moment_C.y < 0.0 && (moment_C.y / f + 2.4263e-3).abs() < 1e-7);
         assert!(moment_C.x.abs() < 1e-12 * f && moment_C.z.abs() < 1e-12 * f);
+    }
+
+    #[test]
+    fn rotation_vector_of_coordinates_agrees_with_the_library_route_to_4_ulp() {
+        // Reference: normalise, then atan2 (`rotation_vector`). Both routes round to within
+        // about 2 ulp of the exact value, so they may differ by up to 4 ulp of |theta|
+        // (norm-wise); both signs of the coordinates, norms off 1 as an integration leaves
+        // them, both sides of the switch to atan2 at tan(angle / 2) = 1/16.
+        let axes = [
+            Vector3::new(0.2, -0.9, 0.4).normalize(),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(-0.3, 0.1, 0.95).normalize(),
+        ];
+        let switch = 2.0 * ATAN_SERIES_MAX_X2.sqrt().atan();
+        let mut angles: Vec<f64> = vec![1e-300, 1e-12, 1e-6, 1e-3, 0.05, 1.0, 2.5, 3.1];
+        angles.extend((-2_000..=2_000).map(|i| switch * (1.0 + i as f64 * 1e-5)));
+        angles.extend((1..=2_000).map(|i| i as f64 * 1.5e-3));
+        let mut worst = 0.0_f64;
+        for axis in &axes {
+            for &angle in &angles {
+                let u = UnitQuaternion::from_scaled_axis(axis * angle);
+                for (sign, norm) in [(1.0, 1.0), (-1.0, 1.0), (1.0, 1.0 + 3e-9), (-1.0, 0.97)] {
+                    let c = [u.w, u.i, u.j, u.k].map(|x| sign * norm * x);
+                    let got = rotation_vector_of_coordinates(&c);
+                    let reference = rotation_vector(&UnitQuaternion::new_normalize(
+                        nalgebra::Quaternion::new(c[0], c[1], c[2], c[3]),
+                    ));
+                    let ulps = (got - reference).norm() / (f64::EPSILON * reference.norm());
+                    worst = worst.max(ulps);
+                }
+            }
+        }
+        eprintln!("rotation_vector_of_coordinates: {worst} ulp of |theta| from the library route");
+        assert!(worst <= 4.0, "{worst} ulp (limit 4)");
+        assert_eq!(
+            rotation_vector_of_coordinates(&[1.0, 0.0, 0.0, 0.0]),
+            Vector3::zeros()
+        );
+    }
+
+    #[test]
+    fn the_atan_series_leaves_out_under_1e_18_of_its_value() {
+        // The coefficients are 1 / (2k + 1), and at the largest x^2 the terms from the
+        // first one left out on (alternating, decreasing: the first bounds the tail) are
+        // below 1e-18 of atan(x) / x. With a term fewer it would be 2.7e-16 (1.2 ulp).
+        for (k, c) in ATAN_SERIES.iter().enumerate() {
+            assert_eq!(*c, 1.0 / (2 * k + 1) as f64, "coefficient {k}");
+        }
+        let x2 = ATAN_SERIES_MAX_X2;
+        let x = x2.sqrt();
+        let first_left_out = ATAN_SERIES.len() as i32;
+        let tail = x2.powi(first_left_out) / (2 * first_left_out + 1) as f64;
+        let value = x.atan() / x;
+        assert!(tail / value < 1e-18, "tail {:e} of the value", tail / value);
     }
 
     #[test]

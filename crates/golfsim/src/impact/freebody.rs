@@ -362,22 +362,24 @@ impl CoverCoreSpring {
 
     /// The cover's rotation vector relative to the core (core coordinates) from `q`.
     fn deflection(&self, q: &[f64]) -> Vector3<f64> {
-        let j = &q[self.q_index..self.q_index + 4];
-        let q_rel =
-            UnitQuaternion::new_normalize(nalgebra::Quaternion::new(j[0], j[1], j[2], j[3]));
-        super::contact::rotation_vector(&q_rel)
+        super::contact::rotation_vector_of_coordinates(&q[self.q_index..self.q_index + 4])
     }
 
     /// The generalised force on the cover joint's rates [N m] (core coordinates), the
     /// elastic energy [J] and the damping's dissipated power [W], from the coordinates.
     pub fn evaluate_joint(&self, q: &[f64], v: &[f64]) -> (Vector3<f64>, f64, f64) {
         let theta = self.deflection(q);
-        let w = Vector3::from_column_slice(&v[self.v_index..self.v_index + 3]);
         (
-            -self.model.k_b * theta - self.model.c_b * w,
+            self.joint_force(&theta, v),
             0.5 * self.model.k_b * theta.norm_squared(),
             self.damping_power_w(v),
         )
+    }
+
+    /// `-k_b theta - c_b w_rel` for the deflection `theta` and the velocities `v`.
+    fn joint_force(&self, theta: &Vector3<f64>, v: &[f64]) -> Vector3<f64> {
+        let w = Vector3::from_column_slice(&v[self.v_index..self.v_index + 3]);
+        -self.model.k_b * theta - self.model.c_b * w
     }
 
     /// Moment on the cover [N m] (world components; the core gets its negative), the elastic
@@ -404,7 +406,7 @@ impl CoverCoreSpring {
 
 impl ForceElement for CoverCoreSpring {
     fn apply(&self, c: &ForceContext, out: &mut ForceOutput) {
-        let (tau, _, _) = self.evaluate_joint(c.q, c.v);
+        let tau = self.joint_force(&self.deflection(c.q), c.v);
         for (i, t) in tau.iter().enumerate() {
             out.add_generalized(self.v_index + i, *t);
         }

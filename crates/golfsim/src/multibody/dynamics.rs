@@ -43,6 +43,9 @@ pub struct Kinematics {
     pub joint_bias: Vec<Motion>,
     /// Spatial acceleration at zero joint accelerations and without gravity, body coordinates.
     pub bias_acceleration: Vec<Motion>,
+    /// The rotation part of a free joint's transform (`R^T`, `R` the joint quaternion's
+    /// rotation), kept for [`Multibody::configuration_rate_at`]; unused for other joints.
+    pub free_rotation: Vec<Matrix3<f64>>,
 }
 
 impl Kinematics {
@@ -54,6 +57,7 @@ impl Kinematics {
             velocity: vec![Motion::zero(); n],
             joint_bias: vec![Motion::zero(); n],
             bias_acceleration: vec![Motion::zero(); n],
+            free_rotation: vec![Matrix3::identity(); n],
         }
     }
     /// World position of a point given in a body's frame (`None`: the world frame).
@@ -313,6 +317,9 @@ impl Multibody {
                 state.t,
                 &mut k.subspace[i],
             );
+            if let JointModel::Free = b.joint {
+                k.free_rotation[i] = xj.rotation;
+            }
             let mut xp = xj.compose(&b.placement);
             match b.parent {
                 Some(p) => {
@@ -623,6 +630,9 @@ impl Multibody {
                 state.t,
                 &mut k.subspace[i],
             );
+            if let JointModel::Free = b.joint {
+                k.free_rotation[i] = xj.rotation;
+            }
             let xp = if self.placement_identity[i] {
                 xj
             } else {
@@ -1446,14 +1456,35 @@ impl Multibody {
 
     /// `dq/dt` from `(q, v)` into `qdot` (length `nq`).
     pub fn configuration_rate(&self, q: &[f64], v: &[f64], qdot: &mut [f64]) {
-        for b in &self.bodies {
+        self.configuration_rate_with(q, v, qdot, |_, q| {
+            super::spatial::quaternion_matrix(q[3], q[4], q[5], q[6])
+        });
+    }
+
+    /// [`Self::configuration_rate`] with the free joints' rotations taken from `kin`, the
+    /// kinematics at the same `q` (as a right-hand side has them after the dynamics): the
+    /// same numbers without converting the quaternions a second time.
+    pub fn configuration_rate_at(&self, kin: &Kinematics, q: &[f64], v: &[f64], qdot: &mut [f64]) {
+        self.configuration_rate_with(q, v, qdot, |i, _| kin.free_rotation[i].transpose());
+    }
+
+    /// The configuration rate with `rotation(body, q_joint)` the rotation of a free joint.
+    #[inline]
+    fn configuration_rate_with(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        qdot: &mut [f64],
+        rotation: impl Fn(usize, &[f64]) -> Matrix3<f64>,
+    ) {
+        for (i, b) in self.bodies.iter().enumerate() {
             let (qo, vo) = (b.q_offset, b.v_offset);
             match b.joint {
                 JointModel::Free => {
                     let (q, v) = (&q[qo..qo + 7], &v[vo..vo + 6]);
                     let qdot = &mut qdot[qo..qo + 7];
                     let (w, x, y, z) = (q[3], q[4], q[5], q[6]);
-                    let r = super::spatial::quaternion_matrix(w, x, y, z);
+                    let r = rotation(i, q);
                     let p = r * Vector3::new(v[3], v[4], v[5]);
                     qdot[..3].copy_from_slice(p.as_slice());
                     let (ox, oy, oz) = (v[0], v[1], v[2]);

@@ -4,7 +4,7 @@
 //! some frame's coordinates with the linear part (moment) taken at that frame's origin.
 //! Hand-rolled with fixed-size nalgebra types so that the recursive algorithms never allocate.
 
-use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// A spatial motion vector (velocity, acceleration, motion subspace column).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -380,12 +380,31 @@ pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 }
 
 /// Rotation matrix of a (not necessarily normalised) quaternion `(w, x, y, z)`.
+///
+/// The quadratic form scaled by `s = 2 / |q|^2` (Shoemake's), the rotation of `q / |q|`
+/// without normalising `q`: one division, no square root. The square root and the four
+/// divisions of normalising first were a serial chain of about 40 cycles on every joint
+/// quaternion of every right-hand side. Within 6 ulp of nalgebra's route (normalise, then
+/// `to_rotation_matrix`; 4 ulp measured) and about as orthonormal (6.5 ulp against its 5.5), test
+/// `quaternion_matrix_is_the_normalised_rotation_to_6_ulp`.
+#[inline]
 pub fn quaternion_matrix(w: f64, x: f64, y: f64, z: f64) -> Matrix3<f64> {
-    let n = (w * w + x * x + y * y + z * z).sqrt();
-    let q = nalgebra::Quaternion::new(w / n, x / n, y / n, z / n);
-    UnitQuaternion::new_unchecked(q)
-        .to_rotation_matrix()
-        .into_inner()
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (wx, wy, wz) = (w * xs, w * ys, w * zs);
+    let (xx, xy, xz) = (x * xs, x * ys, x * zs);
+    let (yy, yz, zz) = (y * ys, y * zs, z * zs);
+    Matrix3::new(
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
+    )
 }
 
 /// A rigid-body spatial inertia about a frame's origin: mass, first moment `h = m c` and the
@@ -485,6 +504,56 @@ impl std::ops::AddAssign for Inertia {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quaternion_matrix_is_the_normalised_rotation_to_6_ulp() {
+        // Reference: normalise, then nalgebra's rotation matrix. Each route forms an entry
+        // (at most 1) with up to five roundings, within 3 ulp of 1 of the exact rotation, so
+        // the two may differ by 6 ulp; `R R^T - 1` sums three products of such entries, so
+        // each route is orthonormal to about 8 ulp. Quaternions of norms an integration
+        // leaves and far from it, near the identity and near half turns, both signs.
+        let mut worst = (0.0_f64, 0.0_f64, 0.0_f64);
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for i in 0..20_000 {
+            let mut q = [0.0; 4];
+            for c in &mut q {
+                *c = rng.gen_range(-1.0..1.0);
+            }
+            // Near the identity and near half turns too.
+            if i % 3 == 0 {
+                q[0] = 1.0 + 1e-3 * q[0];
+                q[1] *= 1e-4;
+            } else if i % 3 == 1 {
+                q[0] *= 1e-6;
+            }
+            let scale = [1.0, 1.0 + 1e-9, 0.5, 3.0][i % 4];
+            let [w, x, y, z] = q.map(|c| c * scale);
+            let r = quaternion_matrix(w, x, y, z);
+            let reference =
+                nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(w, x, y, z))
+                    .to_rotation_matrix()
+                    .into_inner();
+            worst.0 = worst.0.max((r - reference).amax() / f64::EPSILON);
+            worst.1 = worst
+                .1
+                .max((r * r.transpose() - Matrix3::identity()).amax() / f64::EPSILON);
+            worst.2 = worst.2.max(
+                (reference * reference.transpose() - Matrix3::identity()).amax() / f64::EPSILON,
+            );
+        }
+        eprintln!(
+            "quaternion_matrix: {} ulp from nalgebra's route, orthonormal to {} ulp (nalgebra's {})",
+            worst.0, worst.1, worst.2
+        );
+        assert!(
+            worst.0 <= 6.0,
+            "{} ulp from nalgebra's route (limit 6)",
+            worst.0
+        );
+        assert!(worst.1 <= 8.0, "orthonormal to {} ulp (limit 8)", worst.1);
+        assert_eq!(quaternion_matrix(-2.0, 0.0, 0.0, 0.0), Matrix3::identity());
+    }
 
     #[test]
     fn small_angle_sin_cos_is_within_2_ulp_of_the_library() {

@@ -230,8 +230,12 @@ impl OdeSystem for MultibodySystem<'_> {
         {
             Ok(vdot) => {
                 dydt[nq..].copy_from_slice(vdot.as_slice());
-                self.model
-                    .configuration_rate(&y[..nq], &y[nq..], &mut dydt[..nq]);
+                self.model.configuration_rate_at(
+                    &self.scratch.kinematics,
+                    &y[..nq],
+                    &y[nq..],
+                    &mut dydt[..nq],
+                );
                 self.rhs_fresh = true;
             }
             Err(e) => {

@@ -110,32 +110,32 @@ impl Phi {
         }
         let mut out = Self { phi };
         for _ in 0..s {
-            out = out.doubled();
+            out.double_in_place(0);
         }
         (out, s)
     }
 
-    /// `phi_k(2 Z)` from `phi_k(Z)` (Skaflestad & Wright 2009, (3.2)).
-    pub(super) fn doubled(&self) -> Self {
-        self.doubled_from(0)
-    }
-
-    /// [`Self::doubled`] for `k >= k_min` only (the others NaN, so that a use shows): the
-    /// step's last doubling, whose `phi_0` and `phi_1` nothing reads.
-    fn doubled_from(&self, k_min: usize) -> Self {
-        let p = &self.phi;
-        let mut phi = [Matrix3::repeat(f64::NAN); 5];
-        if k_min == 0 {
-            phi[0] = p[0] * p[0];
-        }
-        for (k, out) in phi.iter_mut().enumerate().skip(k_min.max(1)) {
+    /// `phi_k(Z) -> phi_k(2 Z)` (Skaflestad & Wright 2009, (3.2)) for `k >= k_min`, the others
+    /// set to NaN so that a use shows (the step's last doubling, whose `phi_0` and `phi_1`
+    /// nothing reads, has `k_min = 2`). `phi_k(2 Z)` reads `phi_0(Z) .. phi_k(Z)`, so going
+    /// down from `k = 4` each `phi_k` is overwritten after its last read, and `phi_0` last.
+    fn double_in_place(&mut self, k_min: usize) {
+        const HALF_POWERS: [f64; 5] = [1.0, 0.5, 0.25, 0.125, 0.0625];
+        let p = &mut self.phi;
+        for k in (k_min.max(1)..5).rev() {
             let mut acc = p[0] * p[k];
             for j in 1..=k {
                 acc += p[j] * INV_FACTORIAL[k - j];
             }
-            *out = acc * 0.5f64.powi(k as i32);
+            p[k] = acc * HALF_POWERS[k];
         }
-        Self { phi }
+        if k_min == 0 {
+            p[0] = p[0] * p[0];
+        } else {
+            for m in &mut p[..k_min] {
+                *m = Matrix3::repeat(f64::NAN);
+            }
+        }
     }
 }
 
@@ -207,9 +207,11 @@ impl Coefficients {
     /// For step `h` and `QP` (the `r x r` product).
     fn new(h: f64, qp: &Matrix3<f64>) -> Self {
         let (quarter, _) = Phi::of(&(qp * (0.25 * h)));
-        let half = quarter.doubled();
+        let mut half = quarter;
+        half.double_in_place(0);
         // Only phi_2 .. phi_4 of the full step are read (OpFn::phi(k) takes phi_{k+1}).
-        let full = half.doubled_from(2);
+        let mut full = half;
+        full.double_in_place(2);
         let phi1_half = OpFn::phi(1, 0.5 * h, &half);
         let phi2_half = OpFn::phi(2, 0.5 * h, &half);
         let phi3_half = OpFn::phi(3, 0.5 * h, &half);
@@ -602,7 +604,9 @@ mod tests {
     fn the_last_doubling_gives_the_same_phi_2_to_4_and_nan_for_the_unread_ones() {
         let z = Matrix3::new(-17.0, 0.4, 3.0, 0.2, -16.5, -1.0, 0.0, 0.3, -0.05);
         let (p, _) = Phi::of(&z);
-        let (full, upper) = (p.doubled(), p.doubled_from(2));
+        let (mut full, mut upper) = (p, p);
+        full.double_in_place(0);
+        upper.double_in_place(2);
         for k in 2..5 {
             assert_eq!(full.phi[k], upper.phi[k], "phi_{k}");
         }
