@@ -788,3 +788,34 @@ fn relative_point_jacobian_is_the_difference_of_the_two_point_jacobians_linear_r
         }
     }
 }
+
+#[test]
+fn configuration_rate_at_the_kinematics_equals_the_rate_from_q_to_the_bit() {
+    // The right-hand side takes the free joints' rotations from the kinematics the dynamics
+    // just computed instead of converting the quaternions again: the same numbers exactly,
+    // for free joints at the root and deeper in the tree and for every other joint kind.
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut free_joints = 0;
+    for model in random_models() {
+        free_joints += model.bodies().iter().filter(|b| b.joint.nq() == 7).count();
+        let mut scratch = model.scratch();
+        for _ in 0..5 {
+            let st = models::random_state(&model, &mut rng);
+            model
+                .forward_dynamics(&st, &Inputs::default(), &mut scratch)
+                .unwrap();
+            let (mut from_q, mut at) = (vec![0.0; model.nq()], vec![1.0; model.nq()]);
+            model.configuration_rate(st.q.as_slice(), st.v.as_slice(), &mut from_q);
+            model.configuration_rate_at(
+                &scratch.kinematics,
+                st.q.as_slice(),
+                st.v.as_slice(),
+                &mut at,
+            );
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&from_q), bits(&at), "configuration rates differ");
+        }
+    }
+    eprintln!("{free_joints} free joints");
+    assert!(free_joints >= 3, "only {free_joints} free joints tested");
+}

@@ -236,11 +236,10 @@ const ATAN_SERIES_MAX_X2: f64 = 1.0 / 256.0;
 /// same rotation) is, for `w > 0` and `x = s / w`, `(2 / w) atan(x) / x` times it, and
 /// `atan(x) / x = sum_k (-1)^k x^(2k) / (2k + 1)`. For `x^2 <= 1/256` the series through `k = 6`
 /// leaves out less than `(1/256)^7 / 15 < 1e-18` of the value, and needs neither the square
-/// root nor `atan2`: about a fifth of the cost of [`rotation_vector`] for the small rotations
-/// of the ball's cover on its core (test
-/// `rotation_vector_of_coordinates_agrees_with_the_library_route_to_4_ulp`, and
-/// `the_atan_series_leaves_out_under_1e_18_of_its_value`). Beyond it,
-/// `atan2`.
+/// root nor `atan2` (serial chains of tens of cycles) for the small rotations of the ball's
+/// cover on its core. Beyond it, `atan2`. Tests:
+/// `rotation_vector_of_coordinates_agrees_with_the_library_route_to_4_ulp` (the whole
+/// function) and `the_atan_series_leaves_out_under_1e_18_of_its_value` (the truncation).
 #[inline]
 pub fn rotation_vector_of_coordinates(q: &[f64]) -> Vector3<f64> {
     let (w, v) = if q[0] < 0.0 {

@@ -1461,9 +1461,10 @@ impl Multibody {
         });
     }
 
-    /// [`Self::configuration_rate`] with the free joints' rotations taken from `kin`, the
-    /// kinematics at the same `q` (as a right-hand side has them after the dynamics): the
-    /// same numbers without converting the quaternions a second time.
+    /// [`Self::configuration_rate`] with the free joints' rotations taken from `kin`, which
+    /// must be the kinematics at the same `q` (as a right-hand side has them after the
+    /// dynamics): the same numbers without converting the quaternions a second time (test
+    /// `configuration_rate_at_the_kinematics_equals_the_rate_from_q_to_the_bit`).
     pub fn configuration_rate_at(&self, kin: &Kinematics, q: &[f64], v: &[f64], qdot: &mut [f64]) {
         self.configuration_rate_with(q, v, qdot, |i, _| kin.free_rotation[i].transpose());
     }

@@ -385,7 +385,7 @@ pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 /// without normalising `q`: one division, no square root. The square root and the four
 /// divisions of normalising first were a serial chain of about 40 cycles on every joint
 /// quaternion of every right-hand side. Within 6 ulp of nalgebra's route (normalise, then
-/// `to_rotation_matrix`; 4 ulp measured) and about as orthonormal (6.5 ulp against its 5.5), test
+/// `to_rotation_matrix`; 4 ulp measured) and about as orthonormal (6.5 ulp against its 6), test
 /// `quaternion_matrix_is_the_normalised_rotation_to_6_ulp`.
 #[inline]
 pub fn quaternion_matrix(w: f64, x: f64, y: f64, z: f64) -> Matrix3<f64> {
@@ -509,9 +509,10 @@ mod tests {
     fn quaternion_matrix_is_the_normalised_rotation_to_6_ulp() {
         // Reference: normalise, then nalgebra's rotation matrix. Each route forms an entry
         // (at most 1) with up to five roundings, within 3 ulp of 1 of the exact rotation, so
-        // the two may differ by 6 ulp; `R R^T - 1` sums three products of such entries, so
-        // each route is orthonormal to about 8 ulp. Quaternions of norms an integration
-        // leaves and far from it, near the identity and near half turns, both signs.
+        // the two may differ by 6 ulp. Orthonormality: this route's `R R^T - 1` within 2 ulp
+        // of the worst of nalgebra's on the same quaternions. Small rotations (a vector
+        // part of 1e-4), near half turns (`w` of 1e-6) and general ones, both signs, scaled
+        // by 0.5 to 3 (norms from near 0 to about 6).
         let mut worst = (0.0_f64, 0.0_f64, 0.0_f64);
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -523,7 +524,9 @@ mod tests {
             // Near the identity and near half turns too.
             if i % 3 == 0 {
                 q[0] = 1.0 + 1e-3 * q[0];
-                q[1] *= 1e-4;
+                for c in &mut q[1..] {
+                    *c *= 1e-4;
+                }
             } else if i % 3 == 1 {
                 q[0] *= 1e-6;
             }
@@ -543,7 +546,8 @@ mod tests {
             );
         }
         eprintln!(
-            "quaternion_matrix: {} ulp from nalgebra's route, orthonormal to {} ulp (nalgebra's {})",
+            "quaternion_matrix: {} ulp from nalgebra's route, orthonormal to {} ulp \
+             (nalgebra's {})",
             worst.0, worst.1, worst.2
         );
         assert!(
@@ -551,7 +555,12 @@ mod tests {
             "{} ulp from nalgebra's route (limit 6)",
             worst.0
         );
-        assert!(worst.1 <= 8.0, "orthonormal to {} ulp (limit 8)", worst.1);
+        assert!(
+            worst.1 <= worst.2 + 2.0,
+            "orthonormal to {} ulp, nalgebra's route to {} (limit: 2 more)",
+            worst.1,
+            worst.2
+        );
         assert_eq!(quaternion_matrix(-2.0, 0.0, 0.0, 0.0), Matrix3::identity());
     }
 
