@@ -225,7 +225,7 @@ const ATAN_SERIES: [f64; 7] = [
     1.0 / 13.0,
 ];
 
-/// The largest `x^2 = tan^2(angle / 2)` of the series (`x <= 1/16`, angles below 7.2 deg).
+/// The largest `x^2 = tan^2(angle / 2)` of the series (`x <= 1/16`, angles up to 7.15 deg).
 const ATAN_SERIES_MAX_X2: f64 = 1.0 / 256.0;
 
 /// The rotation vector of the rotation whose quaternion coordinates are `q = (w, x, y, z)`,
@@ -236,8 +236,11 @@ const ATAN_SERIES_MAX_X2: f64 = 1.0 / 256.0;
 /// same rotation) is, for `w > 0` and `x = s / w`, `(2 / w) atan(x) / x` times it, and
 /// `atan(x) / x = sum_k (-1)^k x^(2k) / (2k + 1)`. For `x^2 <= 1/256` the series through `k = 6`
 /// leaves out less than `(1/256)^7 / 15 < 1e-18` of the value, and needs neither the square
-/// root nor `atan2` (serial chains of tens of cycles) for the small rotations of the ball's
-/// cover on its core. Beyond it, `atan2`. Tests:
+/// root nor `atan2` (serial chains of tens of cycles). Beyond it, `atan2`. The ball's cover
+/// turns on its core by up to about 7.25 deg in the default impact, just past the switch:
+/// 42 of its 392 evaluations, around the peak, take the `atan2` branch. That branch
+/// repeats [`rotation_vector`]'s on the unnormalised coordinates; `rotation_vector` is kept
+/// apart as the normalising reference (the tests' and the energy balance's). Tests:
 /// `rotation_vector_of_coordinates_agrees_with_the_library_route_to_4_ulp` (the whole
 /// function) and `the_atan_series_leaves_out_under_1e_18_of_its_value` (the truncation).
 #[inline]

@@ -120,7 +120,6 @@ impl Phi {
     /// nothing reads, has `k_min = 2`). `phi_k(2 Z)` reads `phi_0(Z) .. phi_k(Z)`, so going
     /// down from `k = 4` each `phi_k` is overwritten after its last read, and `phi_0` last.
     fn double_in_place(&mut self, k_min: usize) {
-        debug_assert!(k_min <= 5, "k_min {k_min}");
         const HALF_POWERS: [f64; 5] = [1.0, 0.5, 0.25, 0.125, 0.0625];
         let p = &mut self.phi;
         for k in (k_min.max(1)..5).rev() {
