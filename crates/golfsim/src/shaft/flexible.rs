@@ -276,22 +276,18 @@ impl RitzFlexibleBody {
         let (sa, ca) = sin_cos_small(a);
         let (sb, cb) = sin_cos_small(b);
         let (sc, cc) = sin_cos_small(c);
-        let rz = Matrix3::new(ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0);
-        let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
-        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cc, -sc, 0.0, sc, cc);
-        out.rotation[k] = rz * ry * rx;
-        let a1 = Vector3::new(0.0, 0.0, 1.0);
-        let a2 = Vector3::new(-sa, ca, 0.0);
-        let a3 = Vector3::new(ca * cb, sa * cb, -sb);
+        out.rotation[k] = rotation_zyx(sa, ca, sb, cb, sc, cc);
+        let axes = SectionAxes::new(sa, ca, sb, cb);
+        let a3 = axes.a3;
         out.position[k] = Vector3::new(p.s_m + u - fore, v, w);
         let base = k * n;
         let mut fore_d = 0.0;
         for (j, pc) in p.per_coordinate.iter().enumerate() {
-            out.partial_angular[base + j] = a1 * pc[3] + a2 * pc[4] + a3 * (pc[5] - corr[j]);
+            out.partial_angular[base + j] = axes.combine(pc[3], pc[4], pc[5] - corr[j]);
             out.partial_linear[base + j] = Vector3::new(pc[0] - grad[j], pc[1], pc[2]);
             fore_d += grad[j] * eta_dot[j];
         }
-        out.angular_velocity[k] = a1 * ad + a2 * bd + a3 * cd;
+        out.angular_velocity[k] = axes.combine(ad, bd, cd);
         out.linear_velocity[k] = Vector3::new(ud - fore_d, vd, wd);
         let a2_dot = Vector3::new(-ca, -sa, 0.0) * ad;
         let a3_dot =
@@ -704,5 +700,122 @@ pub mod spin_up {
             out.tip_m.push(tip);
         }
         Ok(out)
+    }
+}
+
+/// The axes of a section's three angle rates in `F`: `a1 = e3`, `a2 = R_z(a) e2 =
+/// (-sin a, cos a, 0)`, `a3 = R_z(a) R_y(b) e1`.
+struct SectionAxes {
+    sa: f64,
+    ca: f64,
+    a3: Vector3<f64>,
+}
+
+impl SectionAxes {
+    #[inline]
+    fn new(sa: f64, ca: f64, sb: f64, cb: f64) -> Self {
+        Self {
+            sa,
+            ca,
+            a3: Vector3::new(ca * cb, sa * cb, -sb),
+        }
+    }
+
+    /// `a1 x1 + a2 x2 + a3 x3`, written out: the same numbers as the three vector products
+    /// and sums (the zero components of `a1` and `a2` add nothing), with 6 multiplications
+    /// instead of 9 and 4 additions instead of 6.
+    #[inline]
+    fn combine(&self, x1: f64, x2: f64, x3: f64) -> Vector3<f64> {
+        let a3 = &self.a3;
+        Vector3::new(
+            -self.sa * x2 + a3.x * x3,
+            self.ca * x2 + a3.y * x3,
+            x1 + a3.z * x3,
+        )
+    }
+}
+
+/// `R_z(a) R_y(b) R_x(c)` from the sines and cosines, written out: the same numbers as the
+/// two 3 x 3 products (every entry of those sums at most two nonzero terms, and their zero
+/// terms add nothing), with 12 multiplications instead of 54.
+#[inline]
+fn rotation_zyx(sa: f64, ca: f64, sb: f64, cb: f64, sc: f64, cc: f64) -> Matrix3<f64> {
+    let (ca_sb, sa_sb) = (ca * sb, sa * sb);
+    Matrix3::new(
+        ca * cb,
+        -sa * cc + ca_sb * sc,
+        sa * sc + ca_sb * cc,
+        sa * cb,
+        ca * cc + sa_sb * sc,
+        -ca * sc + sa_sb * cc,
+        -sb,
+        cb * sc,
+        cb * cc,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The two products `R_z(a) R_y(b) R_x(c)` as nalgebra forms them (the former code).
+    fn by_products(sa: f64, ca: f64, sb: f64, cb: f64, sc: f64, cc: f64) -> Matrix3<f64> {
+        let rz = Matrix3::new(ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0);
+        let ry = Matrix3::new(cb, 0.0, sb, 0.0, 1.0, 0.0, -sb, 0.0, cb);
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cc, -sc, 0.0, sc, cc);
+        rz * ry * rx
+    }
+
+    #[test]
+    fn rotation_zyx_equals_the_two_matrix_products_to_the_bit() {
+        // Section angles from small (slopes of a bent shaft) to a full turn, both signs, and
+        // the exact zeros of an undeflected section.
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut angles = vec![[0.0, 0.0, 0.0], [0.0, 0.1, 0.0], [-0.2, 0.0, 0.3]];
+        for i in 0..20_000 {
+            let scale = [1e-6, 1e-3, 0.1, std::f64::consts::PI][i % 4];
+            angles.push(std::array::from_fn(|_| rng.gen_range(-scale..scale)));
+        }
+        let mut nonzero_entries = 0;
+        for [a, b, c] in angles {
+            let ((sa, ca), (sb, cb), (sc, cc)) = (a.sin_cos(), b.sin_cos(), c.sin_cos());
+            let written = rotation_zyx(sa, ca, sb, cb, sc, cc);
+            let products = by_products(sa, ca, sb, cb, sc, cc);
+            for (x, y) in written.iter().zip(products.iter()) {
+                // Equal values; a zero may differ in sign only (a sum of signed zeros).
+                assert!(
+                    x == y && (x.to_bits() == y.to_bits() || *x == 0.0),
+                    "angles ({a}, {b}, {c}): {x:e} written out, {y:e} by the products"
+                );
+                nonzero_entries += usize::from(*x != 0.0);
+            }
+        }
+        assert!(nonzero_entries > 9 * 19_000, "{nonzero_entries}");
+    }
+
+    #[test]
+    fn section_axes_combination_equals_the_vector_sums_to_the_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(22);
+        for i in 0..20_000 {
+            let scale = [1e-6, 1e-3, 0.1, std::f64::consts::PI][i % 4];
+            let (a, b) = (rng.gen_range(-scale..scale), rng.gen_range(-scale..scale));
+            let x: [f64; 3] = std::array::from_fn(|_| rng.gen_range(-10.0..10.0));
+            let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
+            let axes = SectionAxes::new(sa, ca, sb, cb);
+            let a1 = Vector3::new(0.0, 0.0, 1.0);
+            let a2 = Vector3::new(-sa, ca, 0.0);
+            let a3 = Vector3::new(ca * cb, sa * cb, -sb);
+            let sums = a1 * x[0] + a2 * x[1] + a3 * x[2];
+            let written = axes.combine(x[0], x[1], x[2]);
+            for (p, q) in written.iter().zip(sums.iter()) {
+                assert!(
+                    p.to_bits() == q.to_bits(),
+                    "angles ({a}, {b}), rates {x:?}: {p:e} written out, {q:e} by the sums"
+                );
+            }
+        }
     }
 }
