@@ -722,8 +722,8 @@ impl SectionAxes {
     }
 
     /// `a1 x1 + a2 x2 + a3 x3`, written out: the same numbers as the three vector products
-    /// and sums (the zero components of `a1` and `a2` add nothing), with 6 multiplications
-    /// instead of 9 and 4 additions instead of 6.
+    /// and sums (the zero components of `a1` and `a2` add nothing), with 5 multiplications
+    /// instead of 9 and 3 additions instead of 6.
     #[inline]
     fn combine(&self, x1: f64, x2: f64, x3: f64) -> Vector3<f64> {
         let a3 = &self.a3;
@@ -737,7 +737,7 @@ impl SectionAxes {
 
 /// `R_z(a) R_y(b) R_x(c)` from the sines and cosines, written out: the same numbers as the
 /// two 3 x 3 products (every entry of those sums at most two nonzero terms, and their zero
-/// terms add nothing), with 12 multiplications instead of 54.
+/// terms add nothing), with 14 multiplications instead of 54.
 #[inline]
 fn rotation_zyx(sa: f64, ca: f64, sb: f64, cb: f64, sc: f64, cc: f64) -> Matrix3<f64> {
     let (ca_sb, sa_sb) = (ca * sb, sa * sb);
