@@ -276,8 +276,9 @@ impl RitzFlexibleBody {
         let (sa, ca) = sin_cos_small(a);
         let (sb, cb) = sin_cos_small(b);
         let (sc, cc) = sin_cos_small(c);
-        out.rotation[k] = rotation_zyx(sa, ca, sb, cb, sc, cc);
-        let axes = SectionAxes::new(sa, ca, sb, cb);
+        let rotation = rotation_zyx(sa, ca, sb, cb, sc, cc);
+        out.rotation[k] = rotation;
+        let axes = SectionAxes::new(sa, ca, &rotation);
         let a3 = axes.a3;
         out.position[k] = Vector3::new(p.s_m + u - fore, v, w);
         let base = k * n;
@@ -291,7 +292,7 @@ impl RitzFlexibleBody {
         out.linear_velocity[k] = Vector3::new(ud - fore_d, vd, wd);
         let a2_dot = Vector3::new(-ca, -sa, 0.0) * ad;
         let a3_dot =
-            Vector3::new(-sa * cb, ca * cb, 0.0) * ad + Vector3::new(-ca * sb, -sa * sb, -cb) * bd;
+            Vector3::new(-a3.y, a3.x, 0.0) * ad + Vector3::new(-ca * sb, -sa * sb, -cb) * bd;
         out.angular_bias[k] = a2_dot * bd + a3_dot * cd + a3 * c_bias;
         out.linear_bias[k] = Vector3::new(-fore_dd, 0.0, 0.0);
     }
@@ -712,12 +713,14 @@ struct SectionAxes {
 }
 
 impl SectionAxes {
+    /// From `sin a`, `cos a` and the section's rotation `R_z(a) R_y(b) R_x(c)`, whose first
+    /// column is `a3 = (cos a cos b, sin a cos b, -sin b)` (`R_x` leaves `e1` alone).
     #[inline]
-    fn new(sa: f64, ca: f64, sb: f64, cb: f64) -> Self {
+    fn new(sa: f64, ca: f64, rotation: &Matrix3<f64>) -> Self {
         Self {
             sa,
             ca,
-            a3: Vector3::new(ca * cb, sa * cb, -sb),
+            a3: rotation.column(0).into_owned(),
         }
     }
 
@@ -804,7 +807,8 @@ mod tests {
             let (a, b) = (rng.gen_range(-scale..scale), rng.gen_range(-scale..scale));
             let x: [f64; 3] = std::array::from_fn(|_| rng.gen_range(-10.0..10.0));
             let ((sa, ca), (sb, cb)) = (a.sin_cos(), b.sin_cos());
-            let axes = SectionAxes::new(sa, ca, sb, cb);
+            let (sc, cc) = rng.gen_range(-scale..scale).sin_cos();
+            let axes = SectionAxes::new(sa, ca, &rotation_zyx(sa, ca, sb, cb, sc, cc));
             let a1 = Vector3::new(0.0, 0.0, 1.0);
             let a2 = Vector3::new(-sa, ca, 0.0);
             let a3 = Vector3::new(ca * cb, sa * cb, -sb);
