@@ -4,8 +4,10 @@
 //! prints the evaluations (largest and mean), the time per impact (N repeats, default 20), the largest error
 //! against Dormand-Prince at rtol 1e-11 (ball speed km/h, spin rpm), and the largest change
 //! when both tolerances are halved (the criterion of 04-impact.md: < 0.01 km/h, < 1 rpm).
-//! `CLUB=rigid` runs the rigid full club instead; `WIDE=count` replaces the four deliveries
-//! by `count` spread over the usable range.
+//! `CLUB=rigid` runs the rigid full club instead, `CLUB=ritz [COUNTS=uABCD]` the flexible one
+//! (the cases then set its `flexible_method`, `flexible_rtol`, `flexible_atol`; reference:
+//! Dormand-Prince at rtol 1e-9, atol 1e-11); `WIDE=count` replaces the four deliveries by
+//! `count` spread over the usable range.
 
 use golfsim::flight::Launch;
 use golfsim::impact::{Delivery, ImpactSolverParams};
@@ -31,15 +33,33 @@ fn deliveries() -> Vec<(&'static str, Delivery)> {
 /// Launch, right-hand-side evaluations and seconds per impact (the model built each time
 /// included: a rough figure; the criterion benchmarks time the impact alone).
 fn run(solver: &ImpactSolverParams, d: &Delivery, repeats: usize) -> (Launch, usize, f64) {
-    let rigid = std::env::var("CLUB").as_deref() == Ok("rigid");
+    let club = std::env::var("CLUB").unwrap_or_default();
+    let counts = ritz_counts();
     let t0 = std::time::Instant::now();
     let mut out = None;
     for _ in 0..repeats.max(1) {
-        out = Some(impact_cases::launch_and_evaluations(rigid, solver, d));
+        out = Some(match counts {
+            Some(c) => impact_cases::ritz_club_launch_and_evaluations(c, solver, d),
+            None => impact_cases::launch_and_evaluations(club == "rigid", solver, d),
+        });
     }
     let dt = t0.elapsed().as_secs_f64() / repeats.max(1) as f64;
     let (launch, evals) = out.unwrap();
     (launch, evals, dt)
+}
+
+/// The Ritz counts with `CLUB=ritz` (`COUNTS`, default the full club's default).
+fn ritz_counts() -> Option<golfsim::shaft::RitzCounts> {
+    (std::env::var("CLUB").as_deref() == Ok("ritz")).then(|| {
+        std::env::var("COUNTS").map_or_else(
+            |_| {
+                golfsim::impact::ImpactParams::default()
+                    .full_club
+                    .ritz_coordinates
+            },
+            |c| golfsim::shaft::RitzCounts::parse(&c).expect("COUNTS=uABCD"),
+        )
+    })
 }
 
 fn main() {
@@ -48,11 +68,23 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
     let defaults = ImpactSolverParams::default();
-    let with = |method: Method, rtol: f64, atol: f64| ImpactSolverParams {
-        method,
-        rtol,
-        atol,
-        ..defaults.clone()
+    let flexible = ritz_counts().is_some();
+    let with = |method: Method, rtol: f64, atol: f64| {
+        if flexible {
+            ImpactSolverParams {
+                flexible_method: method,
+                flexible_rtol: rtol,
+                flexible_atol: atol,
+                ..defaults.clone()
+            }
+        } else {
+            ImpactSolverParams {
+                method,
+                rtol,
+                atol,
+                ..defaults.clone()
+            }
+        }
     };
     let cases: Vec<(Method, f64, f64)> = match std::env::var("CASES") {
         Ok(s) => s
@@ -78,7 +110,14 @@ fn main() {
     };
     let reference: Vec<Launch> = deliveries()
         .iter()
-        .map(|(_, d)| run(&with(Method::DormandPrince45, 1e-11, 1e-13), d, 1).0)
+        .map(|(_, d)| {
+            let (rtol, atol) = if flexible {
+                (1e-9, 1e-11)
+            } else {
+                (1e-11, 1e-13)
+            };
+            run(&with(Method::DormandPrince45, rtol, atol), d, 1).0
+        })
         .collect();
     println!(
         "method rtol atol | evals (max, mean) | us/impact (mean) | err km/h, rpm | halving km/h, rpm"

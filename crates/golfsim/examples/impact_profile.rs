@@ -53,9 +53,13 @@ fn main() {
         Ok("exprk4") => golfsim::ode::Method::ExpRk4,
         _ => defaults.method,
     };
-    // FLEX_METHOD=ros34pw2|ark436 (with FLEX_RTOL, FLEX_ATOL) for the flexible club.
+    // FLEX_METHOD=sdirk4|exprk4|ros34pw2|dormand_prince45 (with FLEX_RTOL, FLEX_ATOL) for the
+    // flexible club.
     let flexible_method = match std::env::var("FLEX_METHOD").as_deref() {
         Ok("sdirk4") => golfsim::ode::Method::Sdirk4,
+        Ok("exprk4") => golfsim::ode::Method::ExpRk4,
+        Ok("ros34pw2") => golfsim::ode::Method::Ros34pw2,
+        Ok("dormand_prince45") => golfsim::ode::Method::DormandPrince45,
         _ => defaults.flexible_method,
     };
     let env_f64 = |k: &str, d: f64| {

@@ -206,3 +206,120 @@ fn adaptive_solve_of_a_stiff_problem_meets_the_tolerance_and_locates_the_event_t
         );
     }
 }
+
+/// `y' = A (y - g(t)) + g'(t)` with `g_i(t) = cos(t + i / 2)` and `A = V diag(lambda) V^T` a
+/// symmetric stiff matrix of `m` components (rates from -1e3 to -1e7, `V` a fixed rotation),
+/// the time as the last state: from `y(0) = g(0)` the solution is `g(t)` whatever `A`. The
+/// system hands its whole stiff part to the method, `P = V diag(lambda)`, `Q = V^T`: rank `m`
+/// (above the contact's 3: the compiled bound that holds it).
+struct CoupledProtheroRobinson {
+    m: usize,
+    a: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl CoupledProtheroRobinson {
+    fn new(m: usize) -> Self {
+        // V: Householder reflection I - 2 u u^T / u^T u of a fixed u (orthogonal, dense).
+        let u: Vec<f64> = (0..m).map(|i| 1.0 + 0.3 * i as f64).collect();
+        let uu: f64 = u.iter().map(|x| x * x).sum();
+        let v = |r: usize, c: usize| f64::from(u8::from(r == c)) - 2.0 * u[r] * u[c] / uu;
+        let lambda: Vec<f64> = (0..m)
+            .map(|k| -1e3 * 10f64.powf(4.0 * k as f64 / (m - 1) as f64))
+            .collect();
+        let n = m + 1;
+        let mut a = vec![0.0; m * m];
+        let (mut p, mut q) = (vec![0.0; m * n], vec![0.0; m * n]);
+        for k in 0..m {
+            for r in 0..m {
+                // Column k of P = V diag(lambda), row k of Q = V^T (length n, time last).
+                p[k * n + r] = v(r, k) * lambda[k];
+                q[k * n + r] = v(r, k);
+                for c in 0..m {
+                    a[r * m + c] += v(r, k) * lambda[k] * v(c, k);
+                }
+            }
+        }
+        Self { m, a, p, q }
+    }
+}
+
+impl OdeSystem for CoupledProtheroRobinson {
+    fn dimension(&self) -> usize {
+        self.m + 1
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+        let (m, t) = (self.m, y[self.m]);
+        for (r, (d, row)) in dydt.iter_mut().zip(self.a.chunks_exact(m)).enumerate() {
+            let mut s = 0.0;
+            for (c, (a, yc)) in row.iter().zip(y).enumerate() {
+                s += a * (yc - (t + 0.5 * c as f64).cos());
+            }
+            *d = s - (t + 0.5 * r as f64).sin();
+        }
+        dydt[m] = 1.0;
+    }
+    fn prepare_w(&mut self, _t: f64, _y: &[f64]) -> bool {
+        true
+    }
+    fn low_rank_w(&self) -> Option<LowRankW<'_>> {
+        Some(LowRankW {
+            offset: 0,
+            len: self.m + 1,
+            rank: self.m,
+            p: &self.p,
+            q: &self.q,
+        })
+    }
+    fn max_low_rank(&self) -> usize {
+        self.m
+    }
+}
+
+#[test]
+fn a_stiff_part_of_rank_7_to_20_is_integrated_to_the_tolerance_in_a_few_hundred_steps() {
+    // Ranks 7, 12 and 20 (bounds 9, 12 and 24): the error at t = 2 follows the tolerance
+    // (limit 10 rtol) and the steps stay far from the explicit bound (2 / 3.3e-7 = 6e6).
+    for m in [7, 12, 20] {
+        for rtol in [1e-6, 1e-9] {
+            let mut s = CoupledProtheroRobinson::new(m);
+            let options = SolverOptions {
+                rtol,
+                atol: rtol,
+                method: Method::ExpRk4,
+                ..Default::default()
+            };
+            let y0: Vec<f64> = (0..=m)
+                .map(|i| if i < m { (0.5 * i as f64).cos() } else { 0.0 })
+                .collect();
+            let sol = integrate(&mut s, 0.0, &y0, 2.0, &options).unwrap();
+            let err = (0..m)
+                .map(|i| (sol.y[i] - (2.0 + 0.5 * i as f64).cos()).abs())
+                .fold(0.0, f64::max);
+            eprintln!("rank {m}, rtol {rtol:e}: {:?}, error {err:.2e}", sol.stats);
+            assert!(
+                err < 10.0 * rtol,
+                "rank {m}, rtol {rtol:e}: error {err:e} (limit {:e})",
+                10.0 * rtol
+            );
+            assert!(sol.stats.accepted_steps < 1000, "rank {m}: {:?}", sol.stats);
+        }
+    }
+}
+
+#[test]
+fn a_stiff_part_above_the_largest_bound_is_refused_with_its_rank() {
+    let mut s = CoupledProtheroRobinson::new(33);
+    let y0 = vec![0.0; 34];
+    let options = SolverOptions {
+        method: Method::ExpRk4,
+        ..Default::default()
+    };
+    let e = integrate(&mut s, 0.0, &y0, 1.0, &options).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("rank up to 33") && msg.contains("32"),
+        "message: {msg}"
+    );
+}

@@ -240,14 +240,18 @@ fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
     );
 }
 
-/// The flexible full club's default integration (`impact.solver.flexible_*`: ROS34PW2 with
-/// the shaft's elastic damping and the contact in `W`, rtol = atol = 1e-5) against
-/// Dormand-Prince at rtol 1e-8 (stability-limited, hence far more accurate than asked):
-/// within 04-impact.md's criterion (0.01 km/h, 1 rpm), converged (halving the tolerances
-/// moves less than the criterion), and not stability-limited (the overdamped torsion modes of
-/// u0666 hold Dormand-Prince at its default tolerance to about ten times more steps).
+/// The flexible full club's integrations against Dormand-Prince at rtol 1e-8
+/// (stability-limited, hence far more accurate than asked): the default
+/// (`impact.solver.flexible_*`: `exp_rk4` with the contact and the shaft's stiff elastic modes
+/// in its linear part, rtol 5e-5, atol 1e-6) and the former default (ROS34PW2 with the
+/// shaft's elastic damping and the contact in `W`, rtol = atol = 1e-5). Both within
+/// 04-impact.md's criterion (0.01 km/h, 1 rpm) and converged (halving the tolerances moves
+/// less than the criterion); neither is stability-limited (the overdamped torsion modes of
+/// u0666 hold Dormand-Prince at its default tolerance to about ten times more steps: limit a
+/// fifth); and the exponential method needs at most three quarters of ROS34PW2's
+/// evaluations (measured: 529 against 951 for u0333, 555 against 1,057 for u0666).
 #[test]
-fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in_under_a_fifth_of_the_steps(
+fn flexible_full_club_exp_rk4_default_and_ros34pw2_match_dp45_within_0p01_kmh_1_rpm_and_the_default_takes_under_three_quarters_of_the_evaluations(
 ) {
     use golfsim::shaft::RitzCounts;
     let d = Delivery::default();
@@ -258,7 +262,7 @@ fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in
         let default = ImpactSolverParams::default();
         assert_eq!(
             base.attached().integration(),
-            (Method::Ros34pw2, 1e-5, 1e-5),
+            (Method::ExpRk4, 5e-5, 1e-6),
             "a flexible shaft takes the flexible_* solver settings"
         );
         let run = |solver: ImpactSolverParams| {
@@ -268,44 +272,55 @@ fn flexible_full_club_rosenbrock_w_default_matches_dp45_within_0p01_kmh_1_rpm_in
                 .attached
                 .outcome
         };
-        let explicit = |rtol: f64, atol: f64| ImpactSolverParams {
-            flexible_method: Method::DormandPrince45,
+        let with = |method: Method, rtol: f64, atol: f64| ImpactSolverParams {
+            flexible_method: method,
             flexible_rtol: rtol,
             flexible_atol: atol,
             ..default.clone()
         };
-        let w = run(default.clone());
-        let half = run(ImpactSolverParams {
-            flexible_rtol: 0.5 * default.flexible_rtol,
-            flexible_atol: 0.5 * default.flexible_atol,
-            ..default.clone()
-        });
-        let reference = run(explicit(1e-8, 1e-10));
-        let (ds, dw) = differences(&w.launch, &reference.launch);
-        let (dsh, dwh) = differences(&w.launch, &half.launch);
-        println!(
-            "{counts:?}: ROS34PW2 {:?}: {ds:.2e} km/h {dw:.2e} rpm from DP45 1e-8 {:?}; \
-             halving moves {dsh:.2e} km/h {dwh:.2e} rpm",
-            w.stats, reference.stats
-        );
-        assert!(
-            ds < 0.01 && dw < 1.0,
-            "{counts:?}: ROS34PW2 differs from DP45 at rtol 1e-8 by {ds:e} km/h, {dw:e} rpm \
-             (criterion 0.01 km/h, 1 rpm)"
-        );
-        assert!(
-            dsh < 0.01 && dwh < 1.0,
-            "{counts:?}: halving the tolerances moves {dsh:e} km/h, {dwh:e} rpm (0.01, 1)"
-        );
-        if counts == RitzCounts::uniform(6) {
-            let dp45 = run(explicit(DP45_RTOL, DP45_ATOL));
-            assert!(
-                10 * w.stats.accepted_steps < 2 * dp45.stats.accepted_steps,
-                "u0666: ROS34PW2 {} steps against DP45's {} at its default tolerance: the \
-                 W-method should not be held by the torsion modes (limit a fifth)",
-                w.stats.accepted_steps,
-                dp45.stats.accepted_steps
+        let reference = run(with(Method::DormandPrince45, 1e-8, 1e-10));
+        let dp45 = (counts == RitzCounts::uniform(6))
+            .then(|| run(with(Method::DormandPrince45, DP45_RTOL, DP45_ATOL)));
+        let mut evaluations = Vec::new();
+        for (name, method, rtol, atol) in [
+            ("exp_rk4 (default)", Method::ExpRk4, 5e-5, 1e-6),
+            ("ROS34PW2", Method::Ros34pw2, 1e-5, 1e-5),
+        ] {
+            let w = run(with(method, rtol, atol));
+            let half = run(with(method, 0.5 * rtol, 0.5 * atol));
+            let (ds, dw) = differences(&w.launch, &reference.launch);
+            let (dsh, dwh) = differences(&w.launch, &half.launch);
+            println!(
+                "{counts:?}: {name} {:?}: {ds:.2e} km/h {dw:.2e} rpm from DP45 1e-8 {:?}; \
+                 halving moves {dsh:.2e} km/h {dwh:.2e} rpm",
+                w.stats, reference.stats
             );
+            assert!(
+                ds < 0.01 && dw < 1.0,
+                "{counts:?}: {name} differs from DP45 at rtol 1e-8 by {ds:e} km/h, {dw:e} rpm \
+                 (criterion 0.01 km/h, 1 rpm)"
+            );
+            assert!(
+                dsh < 0.01 && dwh < 1.0,
+                "{counts:?}: {name}: halving the tolerances moves {dsh:e} km/h, {dwh:e} rpm \
+                 (0.01, 1)"
+            );
+            if let Some(dp45) = &dp45 {
+                assert!(
+                    10 * w.stats.accepted_steps < 2 * dp45.stats.accepted_steps,
+                    "u0666: {name} {} steps against DP45's {} at its default tolerance: the \
+                     method should not be held by the torsion modes (limit a fifth)",
+                    w.stats.accepted_steps,
+                    dp45.stats.accepted_steps
+                );
+            }
+            evaluations.push(w.stats.rhs_evaluations);
         }
+        assert!(
+            4 * evaluations[0] < 3 * evaluations[1],
+            "{counts:?}: exp_rk4 {} evaluations against ROS34PW2's {} (limit three quarters)",
+            evaluations[0],
+            evaluations[1]
+        );
     }
 }

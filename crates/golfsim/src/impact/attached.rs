@@ -458,6 +458,18 @@ impl AttachedImpact {
         let mb = &self.multibody;
         let n = mb.nq() + mb.nv();
         let mut system = ImpactSystem::new(self, boxed(host_elements));
+        if let Some(el) = system.w.elastic.as_mut() {
+            // The stiff elastic modes at the first state (the exponential integrator's rank).
+            let mut scratch = mb.scratch();
+            let m = mb.mass_matrix(initial, &mut scratch)?;
+            if !el.modes(m) {
+                return Err(ImpactError::Dynamics(MultibodyError::Singular {
+                    what: "mass matrix (the stiff elastic modes)".into(),
+                    t: initial.t,
+                    q: initial.q.iter().copied().collect(),
+                }));
+            }
+        }
         let mut y0 = vec![0.0; n + QUADRATURES];
         y0[..mb.nq()].copy_from_slice(initial.q.as_slice());
         y0[mb.nq()..n].copy_from_slice(initial.v.as_slice());
@@ -772,7 +784,9 @@ struct ImpactSystem<'m> {
 /// `U = M^-1 G^T` and `A = G U` (the contact's inverse effective mass), so a step needs
 /// three solves with the factorised mass matrix and 3 x 3 algebra, no n x n matrix.
 ///
-/// With flexible bodies the stiff part also holds their elastic damping, `-M^-1 C` on the
+/// With flexible bodies and the exponential integrator, its low-rank form also holds their
+/// stiff elastic modes ([`ElasticLowRank`]). With flexible bodies and a W-method the stiff
+/// part also holds their elastic damping, `-M^-1 C` on the
 /// elastic rates (`C` of [`Multibody::elastic_damping`], constant): then `W = M^-1 (M + h gamma S)` with
 /// `S = C - G^T D G`, solved densely (`x_v = (M + h gamma S)^-1 M b_v`, one LU of the
 /// `nv x nv` matrix per step, reused by the stages, which share `h gamma`).
@@ -792,14 +806,112 @@ struct WSolver {
     d: Matrix3<f64>,
     da: Matrix3<f64>,
     dydt: Vec<f64>,
+    /// The exponential integrator with flexible bodies: the elastic damping as `n_e` more
+    /// rank-one terms of `J = P Q` (see [`ElasticLowRank`]).
+    elastic: Option<ElasticLowRank>,
+}
+
+/// Elastic damping rates above which a mode of `-M^-1 C` goes into the exponential
+/// integrator's linear part [1/s]. Slower ones are integrated explicitly: the impact's steps
+/// reach about 20 us, so `|lambda h| < 0.4` for them. Measured on the default u0666 club
+/// (docs/impact.md, "The flexible club on the exponential method"): 5e4 keeps 9 modes and
+/// takes 100 steps, 2e4 keeps 11 and takes 84, all 18 take 80.
+pub(crate) const STIFF_ELASTIC_RATE_PER_S: f64 = 2e4;
+
+/// The flexible bodies' stiff elastic damping in the exponential integrator's low-rank form
+/// `J = P Q`: the contact's three columns `M^-1 G^T` and rows `D G` first (zero while the
+/// ball is not touching), then one column `M^-1 y_i` and row `-lambda_i y_i^T` per stiff mode.
+///
+/// The modes: `M_0^-1 C x_i = lambda_i x_i` with `x_i^T M_0 x_j = delta_ij` at the impact's
+/// first state (`M_0 = L L^T`, the eigenvectors `v_i` of `L^-1 C L^-T`, `y_i = M_0 x_i =
+/// L v_i`), so `C = sum_i lambda_i y_i y_i^T`. The stiff ones (`lambda_i >`
+/// [`STIFF_ELASTIC_RATE_PER_S`]) give `-M^-1 C_s`, `C_s` their part of `C`, with the mass
+/// matrix `M` of each step; the rest of the damping stays in the explicit part. For the
+/// default club on its loaded grip: 1 mode of 3 for u0111, 4 of 9 for u0333, 11 of 18 for
+/// u0666 (rates up to 1.7e7 1/s).
+struct ElasticLowRank {
+    /// `C` (`nv x nv`).
+    c: DMatrix<f64>,
+    /// The rate above which a mode is stiff [1/s].
+    threshold_per_s: f64,
+    /// The stiff modes' `y_i` (row after row, `nv` each), once computed.
+    y: Option<Vec<f64>>,
+    /// Their rates `lambda_i` [1/s].
+    rates: Vec<f64>,
+    /// `P`, column after column (`nv` each): `(3 + n_s) x nv`.
+    p: Vec<f64>,
+    /// `Q`, row after row.
+    q: Vec<f64>,
+}
+
+impl ElasticLowRank {
+    fn new(c: &DMatrix<f64>, threshold_per_s: f64) -> Self {
+        Self {
+            c: c.clone(),
+            threshold_per_s,
+            y: None,
+            rates: Vec::new(),
+            p: Vec::new(),
+            q: Vec::new(),
+        }
+    }
+
+    /// The stiff modes at the mass matrix `m` (the first call only, before the integration:
+    /// the rank must be known); false if `m` is not positive definite.
+    fn modes(&mut self, m: &DMatrix<f64>) -> bool {
+        if self.y.is_some() {
+            return true;
+        }
+        let nv = m.nrows();
+        let sym = (m + m.transpose()) * 0.5;
+        let Some(chol) = sym.cholesky() else {
+            return false;
+        };
+        let l = chol.l();
+        // B = L^-1 C L^-T.
+        let mut b = self.c.clone();
+        if !l.solve_lower_triangular_mut(&mut b) {
+            return false;
+        }
+        let mut bt = b.transpose();
+        if !l.solve_lower_triangular_mut(&mut bt) {
+            return false;
+        }
+        let b = (&bt + bt.transpose()) * 0.5;
+        let eig = b.symmetric_eigen();
+        let mut y = Vec::new();
+        let mut q = vec![0.0; 3 * nv];
+        self.rates.clear();
+        for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
+            if lambda > self.threshold_per_s {
+                let yi = &l * eig.eigenvectors.column(i);
+                y.extend(yi.iter());
+                q.extend(yi.iter().map(|v| -lambda * v));
+                self.rates.push(lambda);
+            }
+        }
+        self.p = vec![0.0; q.len()];
+        self.q = q;
+        self.y = Some(y);
+        true
+    }
+
+    /// The rank `3 + n_s` (3 before the modes are known).
+    fn rank(&self) -> usize {
+        self.q.len().checked_div(self.c.nrows()).unwrap_or(0).max(3)
+    }
 }
 
 impl WSolver {
-    fn new(nv: usize, n: usize, dense: bool) -> Self {
+    fn new(nv: usize, n: usize, elastic: Option<&DMatrix<f64>>, method: ode::Method) -> Self {
+        let low_rank = method == ode::Method::ExpRk4;
         Self {
             active: false,
             contact: false,
-            dense: dense.then(|| DenseW::new(nv)),
+            dense: elastic.filter(|_| !low_rank).map(|_| DenseW::new(nv)),
+            elastic: elastic
+                .filter(|_| low_rank)
+                .map(|c| ElasticLowRank::new(c, STIFF_ELASTIC_RATE_PER_S)),
             g: vec![0.0; 3 * nv],
             u: vec![0.0; 3 * nv],
             dg: vec![0.0; 3 * nv],
@@ -830,7 +942,8 @@ impl<'m> ImpactSystem<'m> {
             w: WSolver::new(
                 mb.nv(),
                 mb.nq() + mb.nv() + QUADRATURES,
-                impact.elastic_damping.is_some(),
+                impact.elastic_damping.as_ref(),
+                impact.integration().0,
             ),
         }
     }
@@ -972,6 +1085,24 @@ impl OdeSystem for ImpactSystem<'_> {
             }
             w.contact = true;
         }
+        if let Some(el) = w.elastic.as_mut() {
+            // P = [M^-1 G^T | M^-1 y_i], Q = [D G | -lambda_i y_i^T] (the modes' rows are
+            // constant).
+            if w.contact {
+                el.p[..3 * nv].copy_from_slice(&w.u[..3 * nv]);
+                el.q[..3 * nv].copy_from_slice(&w.dg[..3 * nv]);
+            } else {
+                el.p[..3 * nv].fill(0.0);
+                el.q[..3 * nv].fill(0.0);
+            }
+            let y = el.y.as_deref().unwrap_or_default();
+            for (col, yi) in el.p[3 * nv..].chunks_exact_mut(nv).zip(y.chunks_exact(nv)) {
+                col.copy_from_slice(yi);
+                mb.solve_mass_matrix(scratch, col);
+            }
+            w.active = true;
+            return true;
+        }
         if let (Some(dw), Some(c)) = (w.dense.as_mut(), impact.elastic_damping.as_ref()) {
             // S = C (elastic rates) - G^T D G (contact), M from the last evaluation.
             dw.mass.copy_from(scratch.mass_matrix());
@@ -1027,6 +1158,15 @@ impl OdeSystem for ImpactSystem<'_> {
             return None;
         }
         let mb = &self.impact.multibody;
+        if let Some(el) = &w.elastic {
+            return Some(ode::LowRankW {
+                offset: mb.nq(),
+                len: mb.nv(),
+                rank: if w.active { el.rank() } else { 0 },
+                p: &el.p,
+                q: &el.q,
+            });
+        }
         Some(ode::LowRankW {
             offset: mb.nq(),
             len: mb.nv(),
@@ -1034,6 +1174,10 @@ impl OdeSystem for ImpactSystem<'_> {
             p: &w.u,
             q: &w.dg,
         })
+    }
+
+    fn max_low_rank(&self) -> usize {
+        self.w.elastic.as_ref().map_or(3, ElasticLowRank::rank)
     }
 
     fn event_count(&self) -> usize {
@@ -1068,5 +1212,97 @@ impl OdeSystem for ImpactSystem<'_> {
         };
         self.peak.push(t, f);
         changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::impact::full_club::FullClubImpact;
+    use crate::impact::ImpactParams;
+    use crate::shaft::RitzCounts;
+
+    /// The default club's full-club impact model with the Ritz shaft of `counts`, its mass
+    /// matrix at the model's neutral state, and `C`.
+    fn club(counts: RitzCounts) -> (AttachedImpact, DMatrix<f64>, DMatrix<f64>) {
+        let mut impact = ImpactParams::default();
+        impact.full_club.ritz_coordinates = counts;
+        let full = FullClubImpact::new(
+            &crate::club::ClubParams::default(),
+            &crate::ball::BallParams::default(),
+            &impact,
+            9.81,
+        )
+        .unwrap();
+        let a = full.attached().clone();
+        let mb = &a.multibody;
+        let mut scratch = mb.scratch();
+        let m = mb.mass_matrix(&mb.state(), &mut scratch).unwrap().clone();
+        let c = a.elastic_damping.clone().unwrap();
+        (a, m, c)
+    }
+
+    #[test]
+    fn all_elastic_modes_rebuild_c_and_each_is_an_eigenvector_of_m_inv_c_to_1e_9() {
+        // With every mode (threshold 0) sum_i lambda_i y_i y_i^T = C, and C M^-1 y_i =
+        // lambda_i y_i (M^-1 C x_i = lambda_i x_i for x_i = M^-1 y_i), relative to the
+        // largest entry of C.
+        let (_, m, c) = club(RitzCounts::uniform(3));
+        let nv = m.nrows();
+        let mut el = ElasticLowRank::new(&c, 0.0);
+        assert!(el.modes(&m));
+        let y = el.y.clone().unwrap();
+        let scale = c.amax();
+        let mut rebuilt = DMatrix::<f64>::zeros(nv, nv);
+        let minv = m.clone().try_inverse().unwrap();
+        for (yi, &lambda) in y.chunks_exact(nv).zip(&el.rates) {
+            let yi = DVector::from_column_slice(yi);
+            rebuilt += &yi * yi.transpose() * lambda;
+            let r = &c * (&minv * &yi) - &yi * lambda;
+            assert!(
+                r.amax() < 1e-9 * scale,
+                "rate {lambda:e}: eigen-residual {:e} of {scale:e}",
+                r.amax()
+            );
+        }
+        let e = (&rebuilt - &c).amax();
+        assert!(e < 1e-9 * scale, "C rebuilt to {e:e} of {scale:e}");
+        // The low-rank rows of Q are -lambda_i y_i^T after the contact's three.
+        assert_eq!(el.rank(), 3 + el.rates.len());
+    }
+
+    #[test]
+    fn the_stiff_elastic_modes_are_those_above_the_threshold_and_the_rest_of_m_inv_c_is_slower() {
+        // u0666: the kept rates exceed STIFF_ELASTIC_RATE_PER_S, and M^-1 (C - C_s), what the
+        // explicit part carries, has no rate above it (its eigenvalues, 1e-6 slack).
+        let (_, m, c) = club(RitzCounts::uniform(6));
+        let nv = m.nrows();
+        let mut el = ElasticLowRank::new(&c, STIFF_ELASTIC_RATE_PER_S);
+        assert!(el.modes(&m));
+        let kept = el.rates.len();
+        assert!(
+            (1..18).contains(&kept),
+            "u0666 keeps {kept} of its 18 elastic modes"
+        );
+        assert!(el.rates.iter().all(|&r| r > STIFF_ELASTIC_RATE_PER_S));
+        let mut rest = c.clone();
+        for (yi, &lambda) in el.y.as_ref().unwrap().chunks_exact(nv).zip(&el.rates) {
+            let yi = DVector::from_column_slice(yi);
+            rest -= &yi * yi.transpose() * lambda;
+        }
+        let minv = m.clone().try_inverse().unwrap();
+        let fastest = (&minv * &rest)
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.re)
+            .fold(0.0, f64::max);
+        println!(
+            "u0666: {kept} stiff modes {:?}; fastest left {fastest:e} 1/s",
+            el.rates
+        );
+        assert!(
+            fastest < STIFF_ELASTIC_RATE_PER_S * (1.0 + 1e-6),
+            "the explicit part keeps a rate {fastest:e} above {STIFF_ELASTIC_RATE_PER_S:e}"
+        );
     }
 }

@@ -76,18 +76,21 @@ pub struct ImpactSolverParams {
     /// comparison in docs/impact.md and docs/integrators.md.
     pub method: Method,
     /// Integration method when the model has flexible bodies (the Ritz shaft: full-club
-    /// impacts, the drive's strikes with `drive.shaft = "ritz"`). Default `ros34pw2`: the
-    /// shaft's overdamped torsion modes (rates up to 1.6e7 1/s for u0666) hold an explicit
-    /// method to steps of well under a microsecond, while the Rosenbrock-W method carries the
-    /// shaft's elastic damping and the contact in its `W` and takes steps set by accuracy:
-    /// on the default delivery, loaded grip, 13 times faster than Dormand-Prince for u0666
-    /// and twice for u0333 at the criterion of 04-impact.md (docs/impact.md,
+    /// impacts, the drive's strikes with `drive.shaft = "ritz"`). The shaft's overdamped
+    /// torsion modes (rates up to 1.7e7 1/s for u0666) hold an explicit method to steps of
+    /// well under a microsecond. Default `exp_rk4` (since 2026-12-25): the exponential method
+    /// with the contact and the shaft's stiff elastic modes in its linear part; on the four
+    /// deliveries of the convergence test, loaded grip, u0666, it takes 582 evaluations
+    /// against the Rosenbrock-W `ros34pw2`'s 1,070 (the default before, which carries the
+    /// shaft's elastic damping and the contact in its `W`) and is closer to the reference
+    /// (docs/impact.md, "The flexible club on the exponential method";
     /// tests/ode_impact_implicit.rs). Models without flexible bodies use `method`.
     pub flexible_method: Method,
-    /// Relative tolerance with flexible bodies. Default 1e-5 (the W method's operating point:
-    /// halving it moves ball speed by about 1e-4 km/h and spin by under 0.01 rpm).
+    /// Relative tolerance with flexible bodies. Default 5e-5 (as `rtol`; `ros34pw2` was run
+    /// at 1e-5: halving it moves ball speed by about 1e-4 km/h and spin by under 0.03 rpm).
     pub flexible_rtol: f64,
-    /// Absolute tolerance with flexible bodies. Default 1e-5.
+    /// Absolute tolerance with flexible bodies. Default 1e-6 (as `atol`; 1e-5 with
+    /// `ros34pw2`).
     pub flexible_atol: f64,
 }
 
@@ -99,9 +102,9 @@ impl Default for ImpactSolverParams {
             max_contact_time_s: 0.003,
             projection: false,
             method: Method::ExpRk4,
-            flexible_method: Method::Ros34pw2,
-            flexible_rtol: 1e-5,
-            flexible_atol: 1e-5,
+            flexible_method: Method::ExpRk4,
+            flexible_rtol: 5e-5,
+            flexible_atol: 1e-6,
         }
     }
 }

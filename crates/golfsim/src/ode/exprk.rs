@@ -1,10 +1,13 @@
 //! The exponential Runge-Kutta stepper of Hochbruck & Ostermann (2005; *SIAM J. Numer. Anal.*
 //! 43, 1069-1090, section 5, the five-stage method of stiff order 4), for a system whose
-//! stiff part is a low-rank linear map (the impact's contact: [`OdeSystem::low_rank_w`]).
+//! stiff part is a low-rank linear map (the impact's contact, and a flexible shaft's stiff
+//! elastic damping: [`OdeSystem::low_rank_w`]).
 //!
 //! The split. Each step writes `f(y) = L (y - y_n) + N(y)` with `L = P Q` the system's
-//! linearisation of its stiff part at the step's start (rank `r`, at most 3: the contact
-//! force's dependence on the relative velocity of the contact point). The linear part is
+//! linearisation of its stiff part at the step's start (rank `r`: 3 for the contact force's
+//! dependence on the relative velocity of the contact point, plus one per stiff elastic mode
+//! of a flexible shaft; the `r x r` algebra runs at a compiled bound, [`RANK_BOUNDS`], with
+//! the rows beyond `r` zero). The linear part is
 //! integrated exactly, through the functions `phi_k(z) = sum_m z^m / (m + k)!`, the rest by
 //! the method's quadrature. Its *stiff* order 4 holds whatever the norm of `L`, as long as
 //! `N` is smooth with a moderate Lipschitz constant (Hochbruck & Ostermann, Theorem 4.7): no
@@ -61,7 +64,7 @@
 //! Dormand-Prince. Dense output: the cubic Hermite interpolant on `(y, f)` at both ends of
 //! the step.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{SMatrix, SVector};
 
 use super::rosenbrock::fill_hermite;
 use super::{
@@ -69,26 +72,29 @@ use super::{
     Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
-/// The largest rank of the low-rank part.
-pub(super) const MAX_RANK: usize = 3;
+/// The rank bounds the stepper is compiled for (the `r x r` algebra runs at the smallest
+/// bound at or above the system's [`OdeSystem::max_low_rank`]; the rows beyond the rank are
+/// zero): 3 for the contact alone, the others for the contact and a flexible shaft's
+/// elastic damping (3 + its elastic coordinates).
+pub(super) const RANK_BOUNDS: [usize; 8] = [3, 6, 9, 12, 15, 18, 24, 32];
 
-/// `phi_0 .. phi_4` of a 3 x 3 matrix (of rank-`r` storage only the leading `r x r` block is
-/// read: the matrices are block diagonal when the rest of `Z` is zero).
+/// `phi_0 .. phi_4` of an `R x R` matrix (of rank-`r` storage only the leading `r x r` block
+/// is read: the matrices are block diagonal when the rest of `Z` is zero).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Phi {
-    pub phi: [Matrix3<f64>; 5],
+pub(super) struct Phi<const R: usize> {
+    pub phi: [SMatrix<f64, R, R>; 5],
 }
 
 /// `1 / k!` for `k = 0 ..= 4`.
 const INV_FACTORIAL: [f64; 5] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
 
-impl Phi {
+impl<const R: usize> Phi<R> {
     /// `phi_0 .. phi_4` of `z` and the number of doublings `s` used: `phi_4` by its Taylor series to degree 14 at
     /// `Y = z / 2^s` with `||Y||_1 <= 1` (truncation below `e / 19! < 3e-17`), the others by
     /// `phi_k(Y) = 1/k! I + Y phi_{k+1}(Y)`, then `s` doublings.
-    pub(super) fn of(z: &Matrix3<f64>) -> (Self, u32) {
-        let norm = (0..3)
-            .map(|c| (0..3).map(|r| z[(r, c)].abs()).sum::<f64>())
+    pub(super) fn of(z: &SMatrix<f64, R, R>) -> (Self, u32) {
+        let norm = (0..R)
+            .map(|c| (0..R).map(|r| z[(r, c)].abs()).sum::<f64>())
             .fold(0.0, f64::max);
         let mut s = 0u32;
         let mut scale = 1.0;
@@ -97,8 +103,8 @@ impl Phi {
             s += 1;
         }
         let y = z * scale;
-        let mut phi = [Matrix3::zeros(); 5];
-        let mut acc = Matrix3::identity() * PHI4_TAYLOR[DEGREE];
+        let mut phi = [SMatrix::<f64, R, R>::zeros(); 5];
+        let mut acc = SMatrix::<f64, R, R>::identity() * PHI4_TAYLOR[DEGREE];
         for m in (0..DEGREE).rev() {
             acc = y * acc;
             add_to_diagonal(&mut acc, PHI4_TAYLOR[m]);
@@ -133,15 +139,15 @@ impl Phi {
             p[0] = p[0] * p[0];
         } else {
             for m in &mut p[..k_min] {
-                *m = Matrix3::repeat(f64::NAN);
+                *m = SMatrix::repeat(f64::NAN);
             }
         }
     }
 }
 
 /// `m += c I` (the diagonal alone: the same numbers as adding `c I`).
-fn add_to_diagonal(m: &mut Matrix3<f64>, c: f64) {
-    for i in 0..3 {
+fn add_to_diagonal<const R: usize>(m: &mut SMatrix<f64, R, R>, c: f64) {
+    for i in 0..R {
         m[(i, i)] += c;
     }
 }
@@ -163,23 +169,34 @@ const PHI4_TAYLOR: [f64; DEGREE + 1] = {
 
 /// An operator function `g(c h L) = g0 I + P C Q` of the step: its value at zero and the
 /// `r x r` matrix `C`.
-#[derive(Clone, Copy, Debug, Default)]
-struct OpFn {
+#[derive(Clone, Copy, Debug)]
+struct OpFn<const R: usize> {
     g0: f64,
-    c: Matrix3<f64>,
+    c: SMatrix<f64, R, R>,
 }
 
-impl OpFn {
+impl<const R: usize> OpFn<R> {
+    /// The identity (`g0 = 1`, no low-rank part).
+    fn identity() -> Self {
+        Self {
+            g0: 1.0,
+            c: SMatrix::zeros(),
+        }
+    }
+
     /// `phi_k(c h L)` from the `phi`s of `Z_c = c h Q P`: `1/k! I + c h P phi_{k+1}(Z_c) Q`.
-    fn phi(k: usize, ch: f64, z: &Phi) -> Self {
+    fn phi(k: usize, ch: f64, z: &Phi<R>) -> Self {
         Self {
             g0: INV_FACTORIAL[k],
             c: z.phi[k + 1] * ch,
         }
     }
 
-    fn combine(terms: &[(f64, OpFn)]) -> Self {
-        let mut out = OpFn::default();
+    fn combine(terms: &[(f64, OpFn<R>)]) -> Self {
+        let mut out = OpFn {
+            g0: 0.0,
+            c: SMatrix::zeros(),
+        };
         for (w, f) in terms {
             out.g0 += w * f.g0;
             out.c += f.c * *w;
@@ -189,23 +206,23 @@ impl OpFn {
 }
 
 /// The operator functions of one step size.
-struct Coefficients {
-    phi1_half: OpFn,
-    phi2_half: OpFn,
-    phi1: OpFn,
-    phi2: OpFn,
-    a52: OpFn,
-    a54: OpFn,
-    b4: OpFn,
-    b5: OpFn,
-    phi1_quarter: OpFn,
-    phi2_quarter: OpFn,
-    gamma: OpFn,
+struct Coefficients<const R: usize> {
+    phi1_half: OpFn<R>,
+    phi2_half: OpFn<R>,
+    phi1: OpFn<R>,
+    phi2: OpFn<R>,
+    a52: OpFn<R>,
+    a54: OpFn<R>,
+    b4: OpFn<R>,
+    b5: OpFn<R>,
+    phi1_quarter: OpFn<R>,
+    phi2_quarter: OpFn<R>,
+    gamma: OpFn<R>,
 }
 
-impl Coefficients {
+impl<const R: usize> Coefficients<R> {
     /// For step `h` and `QP` (the `r x r` product).
-    fn new(h: f64, qp: &Matrix3<f64>) -> Self {
+    fn new(h: f64, qp: &SMatrix<f64, R, R>) -> Self {
         let (quarter, _) = Phi::of(&(qp * (0.25 * h)));
         let mut half = quarter;
         half.double_in_place(0);
@@ -244,48 +261,44 @@ impl Coefficients {
 }
 
 /// The low-rank factors of the step, copied from the system.
-struct Factors {
+struct Factors<const R: usize> {
     offset: usize,
     len: usize,
     rank: usize,
     p: Vec<f64>,
     q: Vec<f64>,
-    qp: Matrix3<f64>,
+    qp: SMatrix<f64, R, R>,
 }
 
-impl Factors {
+impl<const R: usize> Factors<R> {
     fn new(n: usize) -> Self {
         Self {
             offset: 0,
             len: 0,
             rank: 0,
-            p: vec![0.0; MAX_RANK * n],
-            q: vec![0.0; MAX_RANK * n],
-            qp: Matrix3::zeros(),
+            p: vec![0.0; R * n],
+            q: vec![0.0; R * n],
+            qp: SMatrix::zeros(),
         }
     }
 
     fn load(&mut self, w: Option<LowRankW<'_>>) {
         self.rank = 0;
         self.len = 0;
-        self.qp = Matrix3::zeros();
+        self.qp = SMatrix::zeros();
         let Some(w) = w else {
             return;
         };
-        assert!(
-            w.rank <= MAX_RANK,
-            "low-rank W of rank {} > {MAX_RANK}",
-            w.rank
-        );
+        assert!(w.rank <= R, "low-rank W of rank {} > {R}", w.rank);
         let (len, rank) = (w.len, w.rank);
         self.offset = w.offset;
         self.len = len;
         self.rank = rank;
         self.p[..rank * len].copy_from_slice(&w.p[..rank * len]);
         self.q[..rank * len].copy_from_slice(&w.q[..rank * len]);
-        // Rows beyond the rank are zero, so the products below always run over three.
-        self.p[rank * len..MAX_RANK * len].fill(0.0);
-        self.q[rank * len..MAX_RANK * len].fill(0.0);
+        // Rows beyond the rank are zero, so the rank-3 products below always run over three.
+        self.p[rank * len..R * len].fill(0.0);
+        self.q[rank * len..R * len].fill(0.0);
         for i in 0..rank {
             for j in 0..rank {
                 let (qi, pj) = (
@@ -297,30 +310,60 @@ impl Factors {
         }
     }
 
-    /// The three rows of `Q` (or columns of `P`) on the block, zero beyond the rank.
+    /// The three rows of `Q` (or columns of `P`) on the block, zero beyond the rank (the
+    /// rank-3 stepper).
     fn rows(m: &[f64], len: usize) -> (&[f64], &[f64], &[f64]) {
-        let (r0, rest) = m[..MAX_RANK * len].split_at(len);
+        let (r0, rest) = m[..3 * len].split_at(len);
         let (r1, r2) = rest.split_at(len);
         (r0, r1, r2)
     }
 
-    /// `Q x` on the block (zero beyond the rank): the three rows in one pass.
-    fn q_times(&self, x: &[f64]) -> Vector3<f64> {
+    /// `Q x` on the block (zero beyond the rank): with `R = 3` the three rows in one pass,
+    /// otherwise row by row up to the rank (each entry summed in the same order).
+    fn q_times(&self, x: &[f64]) -> SVector<f64, R> {
         let xb = &x[self.offset..self.offset + self.len];
-        let (q0, q1, q2) = Self::rows(&self.q, self.len);
-        let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
-        for (((xi, a), b), c) in xb.iter().zip(q0).zip(q1).zip(q2) {
-            s0 += a * xi;
-            s1 += b * xi;
-            s2 += c * xi;
+        let mut out = SVector::<f64, R>::zeros();
+        if R == 3 {
+            let (q0, q1, q2) = Self::rows(&self.q, self.len);
+            let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+            for (((xi, a), b), c) in xb.iter().zip(q0).zip(q1).zip(q2) {
+                s0 += a * xi;
+                s1 += b * xi;
+                s2 += c * xi;
+            }
+            (out[0], out[1], out[2]) = (s0, s1, s2);
+        } else {
+            for (k, row) in self.q[..self.rank * self.len]
+                .chunks_exact(self.len)
+                .enumerate()
+            {
+                let mut s = 0.0;
+                for (a, xi) in row.iter().zip(xb) {
+                    s += a * xi;
+                }
+                out[k] = s;
+            }
         }
-        Vector3::new(s0, s1, s2)
+        out
     }
 
     /// `out += P z` (on the block): the three columns in one pass, each entry summed in
     /// column order.
-    fn add_p_times(&self, z: &Vector3<f64>, out: &mut [f64]) {
+    fn add_p_times(&self, z: &SVector<f64, R>, out: &mut [f64]) {
         let ob = &mut out[self.offset..self.offset + self.len];
+        if R != 3 {
+            // Column by column: every entry gets the same additions in the same order.
+            for (k, col) in self.p[..self.rank * self.len]
+                .chunks_exact(self.len)
+                .enumerate()
+            {
+                let zk = z[k];
+                for (o, a) in ob.iter_mut().zip(col) {
+                    *o += zk * a;
+                }
+            }
+            return;
+        }
         let (p0, p1, p2) = Self::rows(&self.p, self.len);
         let (z0, z1, z2) = (z[0], z[1], z[2]);
         for (((o, a), b), c) in ob.iter_mut().zip(p0).zip(p1).zip(p2) {
@@ -337,13 +380,13 @@ impl Factors {
 /// `Q x` in the rank space, so that every operator function applies in `r x r` arithmetic:
 /// `g(c h L) x = g0 x + P C (Q x)`.
 #[derive(Clone, Copy)]
-struct Term<'a> {
+struct Term<'a, const R: usize> {
     x: &'a [f64],
-    qx: Vector3<f64>,
+    qx: SVector<f64, R>,
 }
 
-impl<'a> Term<'a> {
-    fn new(x: &'a [f64], qx: Vector3<f64>) -> Self {
+impl<'a, const R: usize> Term<'a, R> {
+    fn new(x: &'a [f64], qx: SVector<f64, R>) -> Self {
         Self { x, qx }
     }
 }
@@ -351,9 +394,13 @@ impl<'a> Term<'a> {
 /// `out = sum_i w_i g_i(c_i h L) x_i` for the terms `(w_i, g_i, x_i)`; returns `Q out`
 /// (`sum_i w_i (g0_i Q x_i + Q P C_i Q x_i)`), from which `L out = P (Q out)` needs no pass
 /// over `out`.
-fn combine_into(fac: &Factors, terms: &[(f64, &OpFn, Term<'_>)], out: &mut [f64]) -> Vector3<f64> {
-    let mut z = Vector3::zeros();
-    let mut q_out = Vector3::zeros();
+fn combine_into<const R: usize>(
+    fac: &Factors<R>,
+    terms: &[(f64, &OpFn<R>, Term<'_, R>)],
+    out: &mut [f64],
+) -> SVector<f64, R> {
+    let mut z = SVector::<f64, R>::zeros();
+    let mut q_out = SVector::<f64, R>::zeros();
     for (w, g, t) in terms {
         z += g.c * t.qx * *w;
         q_out += t.qx * (w * g.g0);
@@ -386,11 +433,11 @@ fn combine_into(fac: &Factors, terms: &[(f64, &OpFn, Term<'_>)], out: &mut [f64]
 }
 
 /// Stage storage of one step.
-struct Stages {
+struct Stages<const R: usize> {
     /// `D_2 .. D_6` at indices 2 to 6 (0 and 1 unused).
     d: [Vec<f64>; 7],
     /// `Q D_i` (index 2 to 6) and `Q f_n` (index 0).
-    qd: [Vector3<f64>; 7],
+    qd: [SVector<f64, R>; 7],
     /// The stage increments `U_i - y_n` (index 2 to 6) and the step's at index 1.
     delta: [Vec<f64>; 7],
     /// `D_2 + D_3`, then the combinations of the error estimate.
@@ -402,14 +449,14 @@ struct Stages {
 /// `D_i = f(U_i) - L (U_i - y_n) - f_n` at stage `i` (node `c`) from its increment and the
 /// increment's `Q delta_i`; also `Q D_i`.
 #[allow(clippy::too_many_arguments)]
-fn stage<S: OdeSystem + ?Sized>(
+fn stage<S: OdeSystem + ?Sized, const R: usize>(
     system: &mut S,
     t: f64,
     w: &mut Work,
-    st: &mut Stages,
-    fac: &Factors,
+    st: &mut Stages<R>,
+    fac: &Factors<R>,
     i: usize,
-    q_delta: Vector3<f64>,
+    q_delta: SVector<f64, R>,
     stats: &mut SolverStats,
 ) {
     let delta = &st.delta[i];
@@ -429,13 +476,13 @@ fn stage<S: OdeSystem + ?Sized>(
 /// One attempted step from `(t, w.y)` with `w.k[0] = f(t, y)`: the new state into
 /// `w.y_new`; returns the scaled RMS error (NaN if not finite).
 #[allow(clippy::too_many_arguments)]
-fn attempt<S: OdeSystem + ?Sized>(
+fn attempt<S: OdeSystem + ?Sized, const R: usize>(
     system: &mut S,
     t0: f64,
     h: f64,
     w: &mut Work,
-    st: &mut Stages,
-    fac: &Factors,
+    st: &mut Stages<R>,
+    fac: &Factors<R>,
     options: &SolverOptions,
     stats: &mut SolverStats,
 ) -> f64 {
@@ -451,7 +498,7 @@ fn attempt<S: OdeSystem + ?Sized>(
     let q3 = combine_into(
         fac,
         &[
-            (1.0, &IDENTITY, Term::new(&head[2], q2)),
+            (1.0, &OpFn::identity(), Term::new(&head[2], q2)),
             (h, &co.phi2_half, Term::new(&st.d[2], st.qd[2])),
         ],
         &mut tail[0],
@@ -474,7 +521,7 @@ fn attempt<S: OdeSystem + ?Sized>(
     let q5 = combine_into(
         fac,
         &[
-            (1.0, &IDENTITY, Term::new(&head[2], q2)),
+            (1.0, &OpFn::identity(), Term::new(&head[2], q2)),
             (h, &co.a52, Term::new(&st.sum, q_sum)),
             (h, &co.a54, Term::new(&st.d[4], st.qd[4])),
         ],
@@ -525,14 +572,9 @@ fn attempt<S: OdeSystem + ?Sized>(
     error_norm(&st.err, &w.y, &w.y_new, options)
 }
 
-/// The identity as an operator function (`g0 = 1`, no low-rank part).
-const IDENTITY: OpFn = OpFn {
-    g0: 1.0,
-    c: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-};
-
 /// The exponential Runge-Kutta counterpart of [`super::integrate`] (arguments already
-/// validated).
+/// validated): the `r x r` algebra at the smallest of [`RANK_BOUNDS`] that holds the
+/// system's [`OdeSystem::max_low_rank`].
 pub(super) fn integrate<S: OdeSystem + ?Sized>(
     system: &mut S,
     t0: f64,
@@ -540,16 +582,41 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     t_end: f64,
     options: &SolverOptions,
 ) -> Result<Solution, SolverError> {
+    match system.max_low_rank() {
+        0..=3 => integrate_at::<S, 3>(system, t0, y0, t_end, options),
+        4..=6 => integrate_at::<S, 6>(system, t0, y0, t_end, options),
+        7..=9 => integrate_at::<S, 9>(system, t0, y0, t_end, options),
+        10..=12 => integrate_at::<S, 12>(system, t0, y0, t_end, options),
+        13..=15 => integrate_at::<S, 15>(system, t0, y0, t_end, options),
+        16..=18 => integrate_at::<S, 18>(system, t0, y0, t_end, options),
+        19..=24 => integrate_at::<S, 24>(system, t0, y0, t_end, options),
+        25..=32 => integrate_at::<S, 32>(system, t0, y0, t_end, options),
+        r => Err(SolverError::InvalidRequest(format!(
+            "exp_rk4: the system's low-rank stiff part has rank up to {r}, more than the \
+             largest supported {}",
+            RANK_BOUNDS[RANK_BOUNDS.len() - 1]
+        ))),
+    }
+}
+
+/// [`integrate`] with the rank bound `R`.
+fn integrate_at<S: OdeSystem + ?Sized, const R: usize>(
+    system: &mut S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    options: &SolverOptions,
+) -> Result<Solution, SolverError> {
     let n = system.dimension();
-    let mut st = Stages {
+    let mut st = Stages::<R> {
         d: std::array::from_fn(|_| vec![0.0; n]),
-        qd: [Vector3::zeros(); 7],
+        qd: [SVector::zeros(); 7],
         delta: std::array::from_fn(|_| vec![0.0; n]),
         sum: vec![0.0; n],
         sum2: vec![0.0; n],
         err: vec![0.0; n],
     };
-    let mut fac = Factors::new(n);
+    let mut fac = Factors::<R>::new(n);
     let Start {
         mut w,
         mut stats,
@@ -595,6 +662,7 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix3, Vector3};
 
     fn inv_factorial(k: usize) -> f64 {
         (1..=k).fold(1.0, |acc, i| acc / i as f64)
@@ -670,6 +738,97 @@ mod tests {
         let mut out = x.clone();
         fac.add_p_times(&Vector3::new(1.0, 2.0, 3.0), &mut out);
         assert_eq!(out, x);
+    }
+
+    #[test]
+    fn low_rank_products_of_the_general_bound_equal_the_row_by_row_sums_exactly() {
+        // The row-by-row Q x and column-by-column x + P z of a bound above 3 (R = 9) against
+        // plain loops, at ranks 9, 5 and 0 after a load of a higher rank.
+        let (n, offset, len) = (30, 5, 17);
+        let mut fac = Factors::<9>::new(n);
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for rank in [9, 5, 0, 7] {
+            let p: Vec<f64> = (0..rank * len).map(|_| next()).collect();
+            let q: Vec<f64> = (0..rank * len).map(|_| next()).collect();
+            fac.load(Some(LowRankW {
+                offset,
+                len,
+                rank,
+                p: &p,
+                q: &q,
+            }));
+            let x: Vec<f64> = (0..n).map(|_| next()).collect();
+            let qx = fac.q_times(&x);
+            for k in 0..9 {
+                let mut s = 0.0;
+                if k < rank {
+                    for i in 0..len {
+                        s += q[k * len + i] * x[offset + i];
+                    }
+                }
+                assert_eq!(qx[k], s, "rank {rank}, row {k}");
+            }
+            let z = SVector::<f64, 9>::from_fn(|_, _| next());
+            let mut out = x.clone();
+            fac.add_p_times(&z, &mut out);
+            for i in 0..n {
+                let mut e = x[i];
+                if (offset..offset + len).contains(&i) {
+                    for k in 0..rank {
+                        e += z[k] * p[k * len + i - offset];
+                    }
+                }
+                assert_eq!(out[i], e, "rank {rank}, entry {i}");
+            }
+            // Q P, the r x r matrix of the phi functions, zero beyond the rank.
+            for i in 0..9 {
+                for j in 0..9 {
+                    let e: f64 = if i < rank && j < rank {
+                        (0..len).map(|c| q[i * len + c] * p[j * len + c]).sum()
+                    } else {
+                        0.0
+                    };
+                    assert_eq!(fac.qp[(i, j)], e, "rank {rank}, QP[{i}, {j}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn phi_functions_of_a_padded_matrix_equal_those_of_its_block_to_1e_15() {
+        // The bound-6 algebra on a 3 x 3 Z padded with zeros: the leading block of phi_k is
+        // phi_k(Z), the rest 1/k! I (block diagonal), to round-off (the products sum in
+        // another order).
+        let z3 = Matrix3::new(-17.0, 0.4, 3.0, 0.2, -16.5, -1.0, 0.0, 0.3, -0.05);
+        let z6 =
+            SMatrix::<f64, 6, 6>::from_fn(|r, c| if r < 3 && c < 3 { z3[(r, c)] } else { 0.0 });
+        let (p3, s3) = Phi::of(&z3);
+        let (p6, s6) = Phi::of(&z6);
+        assert_eq!(s3, s6, "doublings");
+        for (k, inv) in INV_FACTORIAL.iter().enumerate() {
+            for r in 0..6 {
+                for c in 0..6 {
+                    let e = if r < 3 && c < 3 {
+                        p3.phi[k][(r, c)]
+                    } else if r == c {
+                        *inv
+                    } else {
+                        0.0
+                    };
+                    let got = p6.phi[k][(r, c)];
+                    assert!(
+                        (got - e).abs() <= 1e-15 * e.abs().max(1.0),
+                        "phi_{k}[{r}, {c}] = {got}, block {e}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

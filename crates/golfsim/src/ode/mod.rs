@@ -45,8 +45,9 @@ pub enum Method {
     Ros34pw2,
     /// Exponential Runge-Kutta method of stiff order 4 (Hochbruck & Ostermann 2005, five
     /// stages) with an embedded estimate of stiff order 3, for systems whose stiff part is
-    /// a low-rank linear map ([`OdeSystem::low_rank_w`]: the impact's contact), integrated
-    /// exactly through `phi` functions of a 3 x 3 matrix; without one it is an explicit
+    /// a low-rank linear map ([`OdeSystem::low_rank_w`]: the impact's contact, a flexible
+    /// shaft's stiff elastic damping), integrated exactly through `phi` functions of an
+    /// `r x r` matrix (`r` the rank, at most 32); without one it is an explicit
     /// Runge-Kutta method of order 4. Cubic Hermite dense output.
     ExpRk4,
 }
@@ -144,6 +145,11 @@ pub trait OdeSystem {
     fn low_rank_w(&self) -> Option<LowRankW<'_>> {
         None
     }
+    /// The largest rank [`Self::low_rank_w`] can have (the exponential integrator sizes its
+    /// `r x r` algebra by it); 3 by default (a contact).
+    fn max_low_rank(&self) -> usize {
+        3
+    }
 }
 
 /// A Jacobian approximation `J = P Q` of rank `rank` that acts on the block
@@ -154,7 +160,7 @@ pub struct LowRankW<'a> {
     pub offset: usize,
     /// Length of the block.
     pub len: usize,
-    /// Rank (at most 3).
+    /// Rank (at most the system's [`OdeSystem::max_low_rank`]).
     pub rank: usize,
     /// The columns of `P`, `len` entries each, one after the other.
     pub p: &'a [f64],

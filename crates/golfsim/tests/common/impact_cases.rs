@@ -122,6 +122,32 @@ pub fn launch_and_evaluations(
     }
 }
 
+/// Launch and right-hand-side evaluations of one full-club impact (loaded grip) with the
+/// Ritz shaft of `counts` (the flexible integration: `solver.flexible_*`).
+pub fn ritz_club_launch_and_evaluations(
+    counts: golfsim::shaft::RitzCounts,
+    solver: &ImpactSolverParams,
+    d: &Delivery,
+) -> (Launch, usize) {
+    let mut impact = ImpactParams::default();
+    impact.full_club.ritz_coordinates = counts;
+    let club = FullClubImpact::new(
+        &ClubParams::default(),
+        &BallParams::default(),
+        &impact,
+        9.81,
+    )
+    .unwrap()
+    .with_solver(solver.clone());
+    let o = club
+        .simulate(d, "d", ImpactRecording::OutcomesOnly)
+        .unwrap();
+    (
+        o.attached.outcome.launch,
+        o.attached.outcome.stats.rhs_evaluations,
+    )
+}
+
 /// The convergence criterion's measures of two launches: ball speed difference [km/h] and
 /// the largest spin component difference [rpm].
 pub fn differences(a: &Launch, b: &Launch) -> (f64, f64) {
