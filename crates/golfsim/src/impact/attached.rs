@@ -806,8 +806,8 @@ struct WSolver {
     d: Matrix3<f64>,
     da: Matrix3<f64>,
     dydt: Vec<f64>,
-    /// The exponential integrator with flexible bodies: the elastic damping as `n_e` more
-    /// rank-one terms of `J = P Q` (see [`ElasticLowRank`]).
+    /// The exponential integrator with flexible bodies: the stiff elastic damping as `n_s`
+    /// more rank-one terms of `J = P Q` (see [`ElasticLowRank`]).
     elastic: Option<ElasticLowRank>,
 }
 
@@ -838,21 +838,23 @@ struct ElasticLowRank {
     y: Option<Vec<f64>>,
     /// Their rates `lambda_i` [1/s].
     rates: Vec<f64>,
-    /// `P`, column after column (`nv` each): `(3 + n_s) x nv`.
+    /// `P` (`nv x (3 + n_s)`), column after column.
     p: Vec<f64>,
-    /// `Q`, row after row.
+    /// `Q` (`(3 + n_s) x nv`), row after row.
     q: Vec<f64>,
 }
 
 impl ElasticLowRank {
+    /// Before [`Self::modes`] only the contact's three (zero) columns and rows.
     fn new(c: &DMatrix<f64>, threshold_per_s: f64) -> Self {
+        let nv = c.nrows();
         Self {
             c: c.clone(),
             threshold_per_s,
             y: None,
             rates: Vec::new(),
-            p: Vec::new(),
-            q: Vec::new(),
+            p: vec![0.0; 3 * nv],
+            q: vec![0.0; 3 * nv],
         }
     }
 
@@ -898,7 +900,7 @@ impl ElasticLowRank {
 
     /// The rank `3 + n_s` (3 before the modes are known).
     fn rank(&self) -> usize {
-        self.q.len().checked_div(self.c.nrows()).unwrap_or(0).max(3)
+        3 + self.rates.len()
     }
 }
 
@@ -1243,7 +1245,7 @@ mod tests {
     }
 
     #[test]
-    fn all_elastic_modes_rebuild_c_and_each_is_an_eigenvector_of_m_inv_c_to_1e_9() {
+    fn all_elastic_modes_rebuild_c_and_m_inv_y_are_eigenvectors_of_m_inv_c_to_1e_9() {
         // With every mode (threshold 0) sum_i lambda_i y_i y_i^T = C, and C M^-1 y_i =
         // lambda_i y_i (M^-1 C x_i = lambda_i x_i for x_i = M^-1 y_i), relative to the
         // largest entry of C.
@@ -1267,8 +1269,15 @@ mod tests {
         }
         let e = (&rebuilt - &c).amax();
         assert!(e < 1e-9 * scale, "C rebuilt to {e:e} of {scale:e}");
-        // The low-rank rows of Q are -lambda_i y_i^T after the contact's three.
+        // The rows of Q are -lambda_i y_i^T after the contact's three (zero before a step).
         assert_eq!(el.rank(), 3 + el.rates.len());
+        assert_eq!(el.q.len(), el.rank() * nv);
+        assert!(el.q[..3 * nv].iter().all(|&x| x == 0.0));
+        for (i, (yi, &lambda)) in y.chunks_exact(nv).zip(&el.rates).enumerate() {
+            for (j, &yij) in yi.iter().enumerate() {
+                assert_eq!(el.q[(3 + i) * nv + j], -lambda * yij, "Q[{}, {j}]", 3 + i);
+            }
+        }
     }
 
     #[test]

@@ -332,7 +332,7 @@ impl<const R: usize> Factors<R> {
                 s2 += c * xi;
             }
             (out[0], out[1], out[2]) = (s0, s1, s2);
-        } else {
+        } else if self.rank > 0 {
             for (k, row) in self.q[..self.rank * self.len]
                 .chunks_exact(self.len)
                 .enumerate()
@@ -352,6 +352,9 @@ impl<const R: usize> Factors<R> {
     fn add_p_times(&self, z: &SVector<f64, R>, out: &mut [f64]) {
         let ob = &mut out[self.offset..self.offset + self.len];
         if R != 3 {
+            if self.rank == 0 {
+                return;
+            }
             // Column by column: every entry gets the same additions in the same order.
             for (k, col) in self.p[..self.rank * self.len]
                 .chunks_exact(self.len)
@@ -743,7 +746,8 @@ mod tests {
     #[test]
     fn low_rank_products_of_the_general_bound_equal_the_row_by_row_sums_exactly() {
         // The row-by-row Q x and column-by-column x + P z of a bound above 3 (R = 9) against
-        // plain loops, at ranks 9, 5 and 0 after a load of a higher rank.
+        // plain loops, at ranks 9, 5, 0 and 7 after a load of a higher rank, and without a
+        // low-rank part.
         let (n, offset, len) = (30, 5, 17);
         let mut fac = Factors::<9>::new(n);
         let mut seed = 11u64;
@@ -798,6 +802,13 @@ mod tests {
                 }
             }
         }
+        // Without a low-rank part nothing is touched.
+        fac.load(None);
+        let x: Vec<f64> = (0..n).map(|_| next()).collect();
+        assert_eq!(fac.q_times(&x), SVector::<f64, 9>::zeros());
+        let mut out = x.clone();
+        fac.add_p_times(&SVector::<f64, 9>::from_element(1.0), &mut out);
+        assert_eq!(out, x);
     }
 
     #[test]
