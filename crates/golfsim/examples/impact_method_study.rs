@@ -39,7 +39,12 @@ fn run(solver: &ImpactSolverParams, d: &Delivery, repeats: usize) -> (Launch, us
     let mut out = None;
     for _ in 0..repeats.max(1) {
         out = Some(match counts {
-            Some(c) => impact_cases::ritz_club_launch_and_evaluations(c, solver, d),
+            Some(c) => impact_cases::full_club_launch_and_evaluations(
+                golfsim::impact::full_club::FullClubShaft::Ritz,
+                Some(c),
+                solver,
+                d,
+            ),
             None => impact_cases::launch_and_evaluations(club == "rigid", solver, d),
         });
     }

@@ -110,7 +110,8 @@ pub struct AttachedImpact {
     hosel: Option<Hosel>,
     host_nq: usize,
     host_nv: usize,
-    /// The flexible bodies' elastic damping for the Rosenbrock-W solver
+    /// The flexible bodies' elastic damping for the Rosenbrock-W solver and the exponential
+    /// integrator's stiff modes
     /// ([`Multibody::elastic_damping`], `nv x nv`); `None` for a rigid host.
     elastic_damping: Option<DMatrix<f64>>,
     /// Where the contact element's reports start (`Scratch::element_reports`).
@@ -457,19 +458,24 @@ impl AttachedImpact {
     ) -> Result<AttachedImpactOutcome, ImpactError> {
         let mb = &self.multibody;
         let n = mb.nq() + mb.nv();
-        let mut system = ImpactSystem::new(self, boxed(host_elements));
-        if let Some(el) = system.w.elastic.as_mut() {
-            // The stiff elastic modes at the first state (the exponential integrator's rank).
-            let mut scratch = mb.scratch();
-            let m = mb.mass_matrix(initial, &mut scratch)?;
-            if !el.modes(m) {
-                return Err(ImpactError::Dynamics(MultibodyError::Singular {
-                    what: "mass matrix (the stiff elastic modes)".into(),
-                    t: initial.t,
-                    q: initial.q.iter().copied().collect(),
-                }));
+        // The exponential integrator with flexible bodies: their stiff elastic modes at the
+        // first state, part of its linear part.
+        let modes = match (&self.elastic_damping, self.integration().0) {
+            (Some(c), ode::Method::ExpRk4) => {
+                let mut scratch = mb.scratch();
+                let m = mb.mass_matrix(initial, &mut scratch)?;
+                let modes = StiffModes::new(c, m, STIFF_ELASTIC_RATE_PER_S).ok_or_else(|| {
+                    MultibodyError::Singular {
+                        what: "mass matrix (the stiff elastic modes)".into(),
+                        t: initial.t,
+                        q: initial.q.iter().copied().collect(),
+                    }
+                })?;
+                Some(modes)
             }
-        }
+            _ => None,
+        };
+        let mut system = ImpactSystem::new(self, boxed(host_elements), modes);
         let mut y0 = vec![0.0; n + QUADRATURES];
         y0[..mb.nq()].copy_from_slice(initial.q.as_slice());
         y0[mb.nq()..n].copy_from_slice(initial.v.as_slice());
@@ -785,7 +791,7 @@ struct ImpactSystem<'m> {
 /// three solves with the factorised mass matrix and 3 x 3 algebra, no n x n matrix.
 ///
 /// With flexible bodies and the exponential integrator, its low-rank form also holds their
-/// stiff elastic modes ([`ElasticLowRank`]). With flexible bodies and a W-method the stiff
+/// stiff elastic modes ([`StiffModes`]). With flexible bodies and a W-method the stiff
 /// part also holds their elastic damping, `-M^-1 C` on the
 /// elastic rates (`C` of [`Multibody::elastic_damping`], constant): then `W = M^-1 (M + h gamma S)` with
 /// `S = C - G^T D G`, solved densely (`x_v = (M + h gamma S)^-1 M b_v`, one LU of the
@@ -798,17 +804,18 @@ struct WSolver {
     dense: Option<DenseW>,
     /// `G`, row-major (3 x nv).
     g: Vec<f64>,
-    /// `U = M^-1 G^T`, column-major (nv x 3).
+    /// `U = M^-1 G^T`, column-major (nv x 3), then the stiff modes' columns `M^-1 y_i`: the
+    /// exponential integrator's `P`.
     u: Vec<f64>,
-    /// `D G`, row-major (3 x nv): the exponential integrator's `Q`, the dense path's
-    /// `G^T D G`.
+    /// `D G`, row-major (3 x nv), then the stiff modes' constant rows `-lambda_i y_i^T`: the
+    /// exponential integrator's `Q`, and the dense path's `G^T D G`.
     dg: Vec<f64>,
     d: Matrix3<f64>,
     da: Matrix3<f64>,
     dydt: Vec<f64>,
     /// The exponential integrator with flexible bodies: the stiff elastic damping as `n_s`
-    /// more rank-one terms of `J = P Q` (see [`ElasticLowRank`]).
-    elastic: Option<ElasticLowRank>,
+    /// more rank-one terms of `J = P Q` after the contact's three (see [`StiffModes`]).
+    modes: Option<StiffModes>,
 }
 
 /// Elastic damping rates above which a mode of `-M^-1 C` goes into the exponential
@@ -819,113 +826,87 @@ struct WSolver {
 pub(crate) const STIFF_ELASTIC_RATE_PER_S: f64 = 2e4;
 
 /// The flexible bodies' stiff elastic damping in the exponential integrator's low-rank form
-/// `J = P Q`: the contact's three columns `M^-1 G^T` and rows `D G` first (zero while the
-/// ball is not touching), then one column `M^-1 y_i` and row `-lambda_i y_i^T` per stiff mode.
+/// `J = P Q`: after the contact's three columns `M^-1 G^T` and rows `D G` (zero while the
+/// ball is not touching), one column `M^-1 y_i` and row `-lambda_i y_i^T` per stiff mode.
 ///
 /// The modes: `M_0^-1 C x_i = lambda_i x_i` with `x_i^T M_0 x_j = delta_ij` at the impact's
-/// first state (`M_0 = L L^T`, the eigenvectors `v_i` of `L^-1 C L^-T`, `y_i = M_0 x_i =
-/// L v_i`), so `C = sum_i lambda_i y_i y_i^T`. The stiff ones (`lambda_i >`
-/// [`STIFF_ELASTIC_RATE_PER_S`]) give `-M^-1 C_s`, `C_s` their part of `C`, with the mass
-/// matrix `M` of each step; the rest of the damping stays in the explicit part. For the
-/// default club on its loaded grip: 1 mode of 3 for u0111, 4 of 9 for u0333, 11 of 18 for
-/// u0666 (rates up to 1.7e7 1/s).
-struct ElasticLowRank {
-    /// `C` (`nv x nv`).
-    c: DMatrix<f64>,
-    /// The rate above which a mode is stiff [1/s].
-    threshold_per_s: f64,
-    /// The stiff modes' `y_i` (row after row, `nv` each), once computed.
-    y: Option<Vec<f64>>,
-    /// Their rates `lambda_i` [1/s].
+/// first state (`multibody::generalized_symmetric_eigen`), `y_i = M_0 x_i`, so `C = sum_i
+/// lambda_i y_i y_i^T`. The stiff ones (`lambda_i >` [`STIFF_ELASTIC_RATE_PER_S`]) give
+/// `-M^-1 C_s`, `C_s` their part of `C`, with the mass matrix `M` of each step; the rest of
+/// the damping stays in the explicit part. For the default club on its loaded grip: 1 mode
+/// of 3 for u0111, 4 of 9 for u0333, 11 of 18 for u0666 (rates up to 1.7e7 1/s).
+struct StiffModes {
+    /// `y_i`, row after row (`nv` each).
+    y: Vec<f64>,
+    /// `lambda_i` [1/s].
     rates: Vec<f64>,
-    /// `P` (`nv x (3 + n_s)`), column after column.
-    p: Vec<f64>,
-    /// `Q` (`(3 + n_s) x nv`), row after row.
-    q: Vec<f64>,
 }
 
-impl ElasticLowRank {
-    /// Before [`Self::modes`] only the contact's three (zero) columns and rows.
-    fn new(c: &DMatrix<f64>, threshold_per_s: f64) -> Self {
-        let nv = c.nrows();
-        Self {
-            c: c.clone(),
-            threshold_per_s,
-            y: None,
-            rates: Vec::new(),
-            p: vec![0.0; 3 * nv],
-            q: vec![0.0; 3 * nv],
-        }
-    }
-
-    /// The stiff modes at the mass matrix `m` (the first call only, before the integration:
-    /// the rank must be known); false if `m` is not positive definite.
-    fn modes(&mut self, m: &DMatrix<f64>) -> bool {
-        if self.y.is_some() {
-            return true;
-        }
-        let nv = m.nrows();
-        let sym = (m + m.transpose()) * 0.5;
-        let Some(chol) = sym.cholesky() else {
-            return false;
-        };
-        let l = chol.l();
-        // B = L^-1 C L^-T.
-        let mut b = self.c.clone();
-        if !l.solve_lower_triangular_mut(&mut b) {
-            return false;
-        }
-        let mut bt = b.transpose();
-        if !l.solve_lower_triangular_mut(&mut bt) {
-            return false;
-        }
-        let b = (&bt + bt.transpose()) * 0.5;
-        let eig = b.symmetric_eigen();
-        let mut y = Vec::new();
-        let mut q = vec![0.0; 3 * nv];
-        self.rates.clear();
-        for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
-            if lambda > self.threshold_per_s {
-                let yi = &l * eig.eigenvectors.column(i);
-                y.extend(yi.iter());
-                q.extend(yi.iter().map(|v| -lambda * v));
-                self.rates.push(lambda);
+impl StiffModes {
+    /// The modes of `C` (`nv x nv`) at the mass matrix `m0` with rates above
+    /// `threshold_per_s`; `None` if `m0` is not positive definite.
+    fn new(c: &DMatrix<f64>, m0: &DMatrix<f64>, threshold_per_s: f64) -> Option<Self> {
+        let (values, shapes) = crate::multibody::generalized_symmetric_eigen(m0, c)?;
+        let (mut y, mut rates) = (Vec::new(), Vec::new());
+        for (lambda, x) in values.iter().zip(shapes.column_iter()) {
+            if *lambda > threshold_per_s {
+                y.extend((m0 * x).iter());
+                rates.push(*lambda);
             }
         }
-        self.p = vec![0.0; q.len()];
-        self.q = q;
-        self.y = Some(y);
-        true
+        Some(Self { y, rates })
     }
 
-    /// The rank `3 + n_s` (3 before the modes are known).
-    fn rank(&self) -> usize {
-        3 + self.rates.len()
+    /// The number of stiff modes.
+    fn count(&self) -> usize {
+        self.rates.len()
     }
 }
 
 impl WSolver {
-    fn new(nv: usize, n: usize, elastic: Option<&DMatrix<f64>>, method: ode::Method) -> Self {
-        let low_rank = method == ode::Method::ExpRk4;
+    /// With `modes`, the rows of `Q` after the contact's are written once.
+    fn new(nv: usize, n: usize, dense: bool, modes: Option<StiffModes>) -> Self {
+        let rank = 3 + modes.as_ref().map_or(0, StiffModes::count);
+        let mut dg = vec![0.0; rank * nv];
+        if let Some(m) = &modes {
+            for ((row, yi), lambda) in dg[3 * nv..]
+                .chunks_exact_mut(nv)
+                .zip(m.y.chunks_exact(nv))
+                .zip(&m.rates)
+            {
+                for (q, y) in row.iter_mut().zip(yi) {
+                    *q = -lambda * y;
+                }
+            }
+        }
         Self {
             active: false,
             contact: false,
-            dense: elastic.filter(|_| !low_rank).map(|_| DenseW::new(nv)),
-            elastic: elastic
-                .filter(|_| low_rank)
-                .map(|c| ElasticLowRank::new(c, STIFF_ELASTIC_RATE_PER_S)),
+            dense: dense.then(|| DenseW::new(nv)),
             g: vec![0.0; 3 * nv],
-            u: vec![0.0; 3 * nv],
-            dg: vec![0.0; 3 * nv],
+            u: vec![0.0; rank * nv],
+            dg,
             d: Matrix3::zeros(),
             da: Matrix3::zeros(),
             dydt: vec![0.0; n],
+            modes,
         }
+    }
+
+    /// The rank of the low-rank form: 3, plus the stiff modes.
+    fn rank(&self) -> usize {
+        3 + self.modes.as_ref().map_or(0, StiffModes::count)
     }
 }
 
 impl<'m> ImpactSystem<'m> {
-    fn new(impact: &'m AttachedImpact, elements: Vec<Box<dyn ForceElement>>) -> Self {
+    /// With `modes` (the exponential integrator with flexible bodies) the stiff elastic modes
+    /// join the contact in the low-rank form; without, a flexible model gets the dense `W`.
+    fn new(
+        impact: &'m AttachedImpact,
+        elements: Vec<Box<dyn ForceElement>>,
+        modes: Option<StiffModes>,
+    ) -> Self {
         let mb = &impact.multibody;
         let mut inner = MultibodySystem::new(mb);
         inner.projection = impact.solver.projection;
@@ -944,8 +925,8 @@ impl<'m> ImpactSystem<'m> {
             w: WSolver::new(
                 mb.nv(),
                 mb.nq() + mb.nv() + QUADRATURES,
-                impact.elastic_damping.as_ref(),
-                impact.integration().0,
+                impact.elastic_damping.is_some() && modes.is_none(),
+                modes,
             ),
         }
     }
@@ -1060,7 +1041,7 @@ impl OdeSystem for ImpactSystem<'_> {
                 &ck.geometry.point_W,
                 &mut w.g,
             );
-            w.u.copy_from_slice(&w.g);
+            w.u[..3 * nv].copy_from_slice(&w.g);
             if w.dense.is_none() {
                 for r in 0..3 {
                     mb.solve_mass_matrix(scratch, &mut w.u[r * nv..(r + 1) * nv]);
@@ -1087,18 +1068,17 @@ impl OdeSystem for ImpactSystem<'_> {
             }
             w.contact = true;
         }
-        if let Some(el) = w.elastic.as_mut() {
+        if let Some(modes) = &w.modes {
             // P = [M^-1 G^T | M^-1 y_i], Q = [D G | -lambda_i y_i^T] (the modes' rows are
-            // constant).
-            if w.contact {
-                el.p[..3 * nv].copy_from_slice(&w.u[..3 * nv]);
-                el.q[..3 * nv].copy_from_slice(&w.dg[..3 * nv]);
-            } else {
-                el.p[..3 * nv].fill(0.0);
-                el.q[..3 * nv].fill(0.0);
+            // constant); the contact's zero while the ball is not touching.
+            if !w.contact {
+                w.u[..3 * nv].fill(0.0);
+                w.dg[..3 * nv].fill(0.0);
             }
-            let y = el.y.as_deref().unwrap_or_default();
-            for (col, yi) in el.p[3 * nv..].chunks_exact_mut(nv).zip(y.chunks_exact(nv)) {
+            for (col, yi) in w.u[3 * nv..]
+                .chunks_exact_mut(nv)
+                .zip(modes.y.chunks_exact(nv))
+            {
                 col.copy_from_slice(yi);
                 mb.solve_mass_matrix(scratch, col);
             }
@@ -1160,26 +1140,17 @@ impl OdeSystem for ImpactSystem<'_> {
             return None;
         }
         let mb = &self.impact.multibody;
-        if let Some(el) = &w.elastic {
-            return Some(ode::LowRankW {
-                offset: mb.nq(),
-                len: mb.nv(),
-                rank: if w.active { el.rank() } else { 0 },
-                p: &el.p,
-                q: &el.q,
-            });
-        }
         Some(ode::LowRankW {
             offset: mb.nq(),
             len: mb.nv(),
-            rank: if w.active { 3 } else { 0 },
+            rank: if w.active { w.rank() } else { 0 },
             p: &w.u,
             q: &w.dg,
         })
     }
 
     fn max_low_rank(&self) -> usize {
-        self.w.elastic.as_ref().map_or(3, ElasticLowRank::rank)
+        self.w.rank()
     }
 
     fn event_count(&self) -> usize {
@@ -1224,9 +1195,9 @@ mod tests {
     use crate::impact::ImpactParams;
     use crate::shaft::RitzCounts;
 
-    /// The default club's full-club impact model with the Ritz shaft of `counts`, its mass
+    /// The default club's full-club impact model with the Ritz shaft of `counts`: its mass
     /// matrix at the model's neutral state, and `C`.
-    fn club(counts: RitzCounts) -> (AttachedImpact, DMatrix<f64>, DMatrix<f64>) {
+    fn club(counts: RitzCounts) -> (DMatrix<f64>, DMatrix<f64>) {
         let mut impact = ImpactParams::default();
         impact.full_club.ritz_coordinates = counts;
         let full = FullClubImpact::new(
@@ -1236,28 +1207,25 @@ mod tests {
             9.81,
         )
         .unwrap();
-        let a = full.attached().clone();
-        let mb = &a.multibody;
+        let mb = &full.attached().multibody;
         let mut scratch = mb.scratch();
         let m = mb.mass_matrix(&mb.state(), &mut scratch).unwrap().clone();
-        let c = a.elastic_damping.clone().unwrap();
-        (a, m, c)
+        (m, full.attached().elastic_damping.clone().unwrap())
     }
 
     #[test]
     fn all_elastic_modes_rebuild_c_and_m_inv_y_are_eigenvectors_of_m_inv_c_to_1e_9() {
         // With every mode (threshold 0) sum_i lambda_i y_i y_i^T = C, and C M^-1 y_i =
         // lambda_i y_i (M^-1 C x_i = lambda_i x_i for x_i = M^-1 y_i), relative to the
-        // largest entry of C.
-        let (_, m, c) = club(RitzCounts::uniform(3));
+        // largest entry of C; the solver's rows of Q are -lambda_i y_i^T after the contact's
+        // three, which are zero before a step.
+        let (m, c) = club(RitzCounts::uniform(3));
         let nv = m.nrows();
-        let mut el = ElasticLowRank::new(&c, 0.0);
-        assert!(el.modes(&m));
-        let y = el.y.clone().unwrap();
+        let modes = StiffModes::new(&c, &m, 0.0).unwrap();
         let scale = c.amax();
         let mut rebuilt = DMatrix::<f64>::zeros(nv, nv);
         let minv = m.clone().try_inverse().unwrap();
-        for (yi, &lambda) in y.chunks_exact(nv).zip(&el.rates) {
+        for (yi, &lambda) in modes.y.chunks_exact(nv).zip(&modes.rates) {
             let yi = DVector::from_column_slice(yi);
             rebuilt += &yi * yi.transpose() * lambda;
             let r = &c * (&minv * &yi) - &yi * lambda;
@@ -1269,13 +1237,14 @@ mod tests {
         }
         let e = (&rebuilt - &c).amax();
         assert!(e < 1e-9 * scale, "C rebuilt to {e:e} of {scale:e}");
-        // The rows of Q are -lambda_i y_i^T after the contact's three (zero before a step).
-        assert_eq!(el.rank(), 3 + el.rates.len());
-        assert_eq!(el.q.len(), el.rank() * nv);
-        assert!(el.q[..3 * nv].iter().all(|&x| x == 0.0));
-        for (i, (yi, &lambda)) in y.chunks_exact(nv).zip(&el.rates).enumerate() {
+        let (y, rates) = (modes.y.clone(), modes.rates.clone());
+        let w = WSolver::new(nv, 1, false, Some(modes));
+        assert_eq!(w.rank(), 3 + rates.len());
+        assert_eq!((w.dg.len(), w.u.len()), (w.rank() * nv, w.rank() * nv));
+        assert!(w.dg[..3 * nv].iter().all(|&x| x == 0.0));
+        for (i, (yi, &lambda)) in y.chunks_exact(nv).zip(&rates).enumerate() {
             for (j, &yij) in yi.iter().enumerate() {
-                assert_eq!(el.q[(3 + i) * nv + j], -lambda * yij, "Q[{}, {j}]", 3 + i);
+                assert_eq!(w.dg[(3 + i) * nv + j], -lambda * yij, "Q[{}, {j}]", 3 + i);
             }
         }
     }
@@ -1284,18 +1253,17 @@ mod tests {
     fn the_stiff_elastic_modes_are_those_above_the_threshold_and_the_rest_of_m_inv_c_is_slower() {
         // u0666: the kept rates exceed STIFF_ELASTIC_RATE_PER_S, and M^-1 (C - C_s), what the
         // explicit part carries, has no rate above it (its eigenvalues, 1e-6 slack).
-        let (_, m, c) = club(RitzCounts::uniform(6));
+        let (m, c) = club(RitzCounts::uniform(6));
         let nv = m.nrows();
-        let mut el = ElasticLowRank::new(&c, STIFF_ELASTIC_RATE_PER_S);
-        assert!(el.modes(&m));
-        let kept = el.rates.len();
+        let modes = StiffModes::new(&c, &m, STIFF_ELASTIC_RATE_PER_S).unwrap();
+        let kept = modes.count();
         assert!(
             (1..18).contains(&kept),
             "u0666 keeps {kept} of its 18 elastic modes"
         );
-        assert!(el.rates.iter().all(|&r| r > STIFF_ELASTIC_RATE_PER_S));
+        assert!(modes.rates.iter().all(|&r| r > STIFF_ELASTIC_RATE_PER_S));
         let mut rest = c.clone();
-        for (yi, &lambda) in el.y.as_ref().unwrap().chunks_exact(nv).zip(&el.rates) {
+        for (yi, &lambda) in modes.y.chunks_exact(nv).zip(&modes.rates) {
             let yi = DVector::from_column_slice(yi);
             rest -= &yi * yi.transpose() * lambda;
         }
@@ -1307,7 +1275,7 @@ mod tests {
             .fold(0.0, f64::max);
         println!(
             "u0666: {kept} stiff modes {:?}; fastest left {fastest:e} 1/s",
-            el.rates
+            modes.rates
         );
         assert!(
             fastest < STIFF_ELASTIC_RATE_PER_S * (1.0 + 1e-6),

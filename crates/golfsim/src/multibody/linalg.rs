@@ -712,6 +712,45 @@ pub fn pseudo_inverse_solve(
     rank
 }
 
+/// The symmetric generalised eigenproblem `K x = lambda M x` (`M` symmetric positive
+/// definite, `K` symmetric) by Cholesky reduction: `M = L L^T`, the eigenpairs of
+/// `L^-1 K L^-T`, `x = L^-T v`. Returns the eigenvalues in ascending order and the
+/// mass-normalised `x` as columns (`x_i^T M x_j = delta_ij`); `None` if `M` is not positive
+/// definite. Used for the shaft's natural modes (`shaft::ratings`) and for the stiff
+/// elastic-damping modes of a flexible impact (`impact::attached`).
+pub(crate) fn generalized_symmetric_eigen(
+    m: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+) -> Option<(Vec<f64>, DMatrix<f64>)> {
+    let n = m.nrows();
+    let ms = (m + m.transpose()) * 0.5;
+    let l = ms.cholesky()?.l();
+    // L^-1 K L^-T by two triangular solves (no explicit inverse).
+    let mut a = k.clone();
+    if !l.solve_lower_triangular_mut(&mut a) {
+        return None;
+    }
+    a.transpose_mut();
+    if !l.solve_lower_triangular_mut(&mut a) {
+        return None;
+    }
+    a = (&a + a.transpose()) * 0.5;
+    let eig = a.symmetric_eigen();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    let mut shapes = DMatrix::zeros(n, n);
+    let mut values = Vec::with_capacity(n);
+    for (c, &i) in order.iter().enumerate() {
+        values.push(eig.eigenvalues[i]);
+        let mut x = eig.eigenvectors.column(i).into_owned();
+        if !l.tr_solve_lower_triangular_mut(&mut x) {
+            return None;
+        }
+        shapes.set_column(c, &x);
+    }
+    Some((values, shapes))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

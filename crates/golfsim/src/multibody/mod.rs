@@ -47,6 +47,7 @@ pub use forces::{
     ForceContext, ForceElement, ForceOutput, JointSpringDamper, JointTorque, JointTorqueLaw,
     LinearSpringDamper, PointForce, PointForceLaw, PointPair, RotationalSpringDamper,
 };
+pub(crate) use linalg::generalized_symmetric_eigen;
 pub use model::{Body, JointKinematics, JointModel, Multibody, PointConstraint};
 pub use spatial::{Force, Inertia, Motion, Transform};
 pub use spline::{CubicSpline, PoseSample, PoseSpline, PoseSplineDescription, PoseTrajectory};

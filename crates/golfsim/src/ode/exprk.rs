@@ -72,11 +72,36 @@ use super::{
     Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
-/// The rank bounds the stepper is compiled for (the `r x r` algebra runs at the smallest
-/// bound at or above the system's [`OdeSystem::max_low_rank`]; the rows beyond the rank are
-/// zero): 3 for the contact alone, the others for the contact and a flexible shaft's
-/// elastic damping (3 + its elastic coordinates).
-pub(super) const RANK_BOUNDS: [usize; 8] = [3, 6, 9, 12, 15, 18, 24, 32];
+/// The rank bounds the stepper is compiled for, written once: [`RANK_BOUNDS`] and the
+/// dispatch of [`integrate`] to [`integrate_at`] come from the same list.
+macro_rules! rank_bounds {
+    ($($bound:literal),+) => {
+        /// The rank bounds the stepper is compiled for (the `r x r` algebra runs at the
+        /// smallest bound at or above the system's [`OdeSystem::max_low_rank`]; the rows
+        /// beyond the rank are zero): 3 for the contact alone, the others for the contact
+        /// and a flexible shaft's stiff elastic modes.
+        pub(super) const RANK_BOUNDS: &[usize] = &[$($bound),+];
+
+        /// [`integrate_at`] at the smallest bound that holds `rank`, or `None` above them.
+        fn integrate_at_bound<S: OdeSystem + ?Sized>(
+            rank: usize,
+            system: &mut S,
+            t0: f64,
+            y0: &[f64],
+            t_end: f64,
+            options: &SolverOptions,
+        ) -> Option<Result<Solution, SolverError>> {
+            $(
+                if rank <= $bound {
+                    return Some(integrate_at::<S, $bound>(system, t0, y0, t_end, options));
+                }
+            )+
+            None
+        }
+    };
+}
+
+rank_bounds!(3, 6, 9, 12, 15, 18, 24, 32);
 
 /// `phi_0 .. phi_4` of an `R x R` matrix (of rank-`r` storage only the leading `r x r` block
 /// is read: the matrices are block diagonal when the rest of `Z` is zero).
@@ -296,9 +321,12 @@ impl<const R: usize> Factors<R> {
         self.rank = rank;
         self.p[..rank * len].copy_from_slice(&w.p[..rank * len]);
         self.q[..rank * len].copy_from_slice(&w.q[..rank * len]);
-        // Rows beyond the rank are zero, so the rank-3 products below always run over three.
-        self.p[rank * len..R * len].fill(0.0);
-        self.q[rank * len..R * len].fill(0.0);
+        if R == 3 {
+            // Rows beyond the rank are zero, so the rank-3 products below always run over
+            // three (the general path reads the rank's rows only).
+            self.p[rank * len..3 * len].fill(0.0);
+            self.q[rank * len..3 * len].fill(0.0);
+        }
         for i in 0..rank {
             for j in 0..rank {
                 let (qi, pj) = (
@@ -585,21 +613,14 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
     t_end: f64,
     options: &SolverOptions,
 ) -> Result<Solution, SolverError> {
-    match system.max_low_rank() {
-        0..=3 => integrate_at::<S, 3>(system, t0, y0, t_end, options),
-        4..=6 => integrate_at::<S, 6>(system, t0, y0, t_end, options),
-        7..=9 => integrate_at::<S, 9>(system, t0, y0, t_end, options),
-        10..=12 => integrate_at::<S, 12>(system, t0, y0, t_end, options),
-        13..=15 => integrate_at::<S, 15>(system, t0, y0, t_end, options),
-        16..=18 => integrate_at::<S, 18>(system, t0, y0, t_end, options),
-        19..=24 => integrate_at::<S, 24>(system, t0, y0, t_end, options),
-        25..=32 => integrate_at::<S, 32>(system, t0, y0, t_end, options),
-        r => Err(SolverError::InvalidRequest(format!(
+    let r = system.max_low_rank();
+    integrate_at_bound(r, system, t0, y0, t_end, options).unwrap_or_else(|| {
+        Err(SolverError::InvalidRequest(format!(
             "exp_rk4: the system's low-rank stiff part has rank up to {r}, more than the \
              largest supported {}",
             RANK_BOUNDS[RANK_BOUNDS.len() - 1]
-        ))),
-    }
+        )))
+    })
 }
 
 /// [`integrate`] with the rank bound `R`.
@@ -687,22 +708,24 @@ mod tests {
             .all(|x| x.is_nan()));
     }
 
-    #[test]
-    fn low_rank_products_equal_the_row_by_row_sums_exactly_at_every_rank() {
-        // The one-pass Q x and x + P z against plain per-row loops over the rank's rows,
-        // after a load of a higher rank (stale rows must not count).
-        let (n, offset, len) = (20, 4, 11);
-        let mut fac = Factors::new(n);
-        let mut seed = 7u64;
-        let mut next = || {
+    /// `Q x`, `x + P z` and `Q P` of a bound-`R` `Factors` against plain per-row loops over
+    /// the rank's rows, for each rank in turn (the system's `P` and `Q` hold `R` rows of random
+    /// numbers, so stale or extra rows must not count), then without a low-rank part.
+    fn check_low_rank_products<const R: usize>(
+        (n, offset, len): (usize, usize, usize),
+        ranks: &[usize],
+        mut seed: u64,
+    ) {
+        let mut next = move || {
             seed = seed
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        for rank in [3, 2, 0, 3] {
-            let p: Vec<f64> = (0..3 * len).map(|_| next()).collect();
-            let q: Vec<f64> = (0..3 * len).map(|_| next()).collect();
+        let mut fac = Factors::<R>::new(n);
+        for &rank in ranks {
+            let p: Vec<f64> = (0..R * len).map(|_| next()).collect();
+            let q: Vec<f64> = (0..R * len).map(|_| next()).collect();
             fac.load(Some(LowRankW {
                 offset,
                 len,
@@ -712,73 +735,16 @@ mod tests {
             }));
             let x: Vec<f64> = (0..n).map(|_| next()).collect();
             let qx = fac.q_times(&x);
-            for k in 0..3 {
-                let mut s = 0.0;
-                for i in 0..len {
-                    if k < rank {
-                        s += q[k * len + i] * x[offset + i];
-                    }
-                }
-                assert_eq!(qx[k], s, "rank {rank}, row {k}");
-            }
-            let z = Vector3::new(next(), next(), next());
-            let mut out = x.clone();
-            fac.add_p_times(&z, &mut out);
-            for i in 0..n {
-                let mut e = x[i];
-                if (offset..offset + len).contains(&i) {
-                    for k in 0..rank {
-                        e += z[k] * p[k * len + i - offset];
-                    }
-                }
-                assert_eq!(out[i], e, "rank {rank}, entry {i}");
-            }
-        }
-        // Without a low-rank part nothing is touched.
-        fac.load(None);
-        let x: Vec<f64> = (0..n).map(|_| next()).collect();
-        assert_eq!(fac.q_times(&x), Vector3::zeros());
-        let mut out = x.clone();
-        fac.add_p_times(&Vector3::new(1.0, 2.0, 3.0), &mut out);
-        assert_eq!(out, x);
-    }
-
-    #[test]
-    fn low_rank_products_of_the_general_bound_equal_the_row_by_row_sums_exactly() {
-        // The row-by-row Q x and column-by-column x + P z of a bound above 3 (R = 9) against
-        // plain loops, at ranks 9, 5, 0 and 7 after a load of a higher rank, and without a
-        // low-rank part.
-        let (n, offset, len) = (30, 5, 17);
-        let mut fac = Factors::<9>::new(n);
-        let mut seed = 11u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        for rank in [9, 5, 0, 7] {
-            let p: Vec<f64> = (0..rank * len).map(|_| next()).collect();
-            let q: Vec<f64> = (0..rank * len).map(|_| next()).collect();
-            fac.load(Some(LowRankW {
-                offset,
-                len,
-                rank,
-                p: &p,
-                q: &q,
-            }));
-            let x: Vec<f64> = (0..n).map(|_| next()).collect();
-            let qx = fac.q_times(&x);
-            for k in 0..9 {
+            for k in 0..R {
                 let mut s = 0.0;
                 if k < rank {
                     for i in 0..len {
                         s += q[k * len + i] * x[offset + i];
                     }
                 }
-                assert_eq!(qx[k], s, "rank {rank}, row {k}");
+                assert_eq!(qx[k], s, "bound {R}, rank {rank}, row {k}");
             }
-            let z = SVector::<f64, 9>::from_fn(|_, _| next());
+            let z = SVector::<f64, R>::from_fn(|_, _| next());
             let mut out = x.clone();
             fac.add_p_times(&z, &mut out);
             for i in 0..n {
@@ -788,27 +754,39 @@ mod tests {
                         e += z[k] * p[k * len + i - offset];
                     }
                 }
-                assert_eq!(out[i], e, "rank {rank}, entry {i}");
+                assert_eq!(out[i], e, "bound {R}, rank {rank}, entry {i}");
             }
             // Q P, the r x r matrix of the phi functions, zero beyond the rank.
-            for i in 0..9 {
-                for j in 0..9 {
+            for i in 0..R {
+                for j in 0..R {
                     let e: f64 = if i < rank && j < rank {
                         (0..len).map(|c| q[i * len + c] * p[j * len + c]).sum()
                     } else {
                         0.0
                     };
-                    assert_eq!(fac.qp[(i, j)], e, "rank {rank}, QP[{i}, {j}]");
+                    assert_eq!(fac.qp[(i, j)], e, "bound {R}, rank {rank}, QP[{i}, {j}]");
                 }
             }
         }
         // Without a low-rank part nothing is touched.
         fac.load(None);
         let x: Vec<f64> = (0..n).map(|_| next()).collect();
-        assert_eq!(fac.q_times(&x), SVector::<f64, 9>::zeros());
+        assert_eq!(fac.q_times(&x), SVector::<f64, R>::zeros());
         let mut out = x.clone();
-        fac.add_p_times(&SVector::<f64, 9>::from_element(1.0), &mut out);
+        fac.add_p_times(&SVector::<f64, R>::from_element(1.0), &mut out);
         assert_eq!(out, x);
+    }
+
+    #[test]
+    fn low_rank_products_equal_the_row_by_row_sums_exactly_at_every_rank() {
+        // The rank-3 stepper's one-pass products, after a load of a higher rank.
+        check_low_rank_products::<3>((20, 4, 11), &[3, 2, 0, 3], 7);
+    }
+
+    #[test]
+    fn low_rank_products_of_the_general_bound_equal_the_row_by_row_sums_exactly() {
+        // The row-by-row Q x and column-by-column x + P z of a bound above 3.
+        check_low_rank_products::<9>((30, 5, 17), &[9, 5, 0, 7], 11);
     }
 
     #[test]
@@ -864,9 +842,7 @@ mod tests {
         // step from 1 to 30 us.
         for h in [1e-6, 1e-5, 3e-5] {
             let lam = [-1.77e6, -1.74e6, -2.4e3];
-            let z = Matrix3::from_diagonal(&nalgebra::Vector3::from_iterator(
-                lam.iter().map(|l| l * h),
-            ));
+            let z = Matrix3::from_diagonal(&Vector3::from_iterator(lam.iter().map(|l| l * h)));
             let (p, _) = Phi::of(&z);
             for k in 0..5 {
                 for (i, l) in lam.iter().enumerate() {

@@ -155,28 +155,9 @@ pub fn modes(
 }
 
 fn generalized_eigen(m: &DMatrix<f64>, k: &DMatrix<f64>, beta: f64) -> Modes {
-    let n = m.nrows();
-    let ms = (m + m.transpose()) * 0.5;
-    let chol = ms
-        .cholesky()
+    let (values, shapes) = crate::multibody::generalized_symmetric_eigen(m, k)
         .expect("Ritz mass matrix is symmetric positive definite (validated section properties)");
-    let l = chol.l();
-    let linv = l
-        .clone()
-        .try_inverse()
-        .expect("a Cholesky factor with a positive diagonal is invertible");
-    let mut a = &linv * k * linv.transpose();
-    a = (&a + a.transpose()) * 0.5;
-    let eig = a.symmetric_eigen();
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-    let mut shapes = DMatrix::zeros(n, n);
-    let mut omega = Vec::with_capacity(n);
-    for (c, &i) in order.iter().enumerate() {
-        omega.push(eig.eigenvalues[i].max(0.0).sqrt());
-        let y = eig.eigenvectors.column(i);
-        shapes.set_column(c, &(linv.transpose() * y));
-    }
+    let omega: Vec<f64> = values.iter().map(|v| v.max(0.0).sqrt()).collect();
     let damping_ratio = omega.iter().map(|w| 0.5 * beta * w).collect();
     Modes {
         omega_radps: omega,

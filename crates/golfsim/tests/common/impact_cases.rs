@@ -1,7 +1,7 @@
 //! What the impact tests (and `examples/impact_method_study.rs`) share: the oblique
 //! delivery, the four of the convergence criterion, a fixed spread over the usable range,
-//! one impact of the free head or the rigid club, and the launch differences the criterion
-//! is stated in.
+//! one impact of the free head or of the full club (rigid or Ritz shaft), and the launch
+//! differences the criterion is stated in.
 
 // Each test binary uses some of these.
 #![allow(dead_code)]
@@ -91,46 +91,34 @@ pub fn launch_and_evaluations(
     d: &Delivery,
 ) -> (Launch, usize) {
     if rigid_club {
-        let mut impact = ImpactParams::default();
-        impact.full_club.shaft = FullClubShaft::Rigid;
-        let club = FullClubImpact::new(
-            &ClubParams::default(),
-            &BallParams::default(),
-            &impact,
-            9.81,
-        )
-        .unwrap()
-        .with_solver(solver.clone());
-        let o = club
-            .simulate(d, "d", ImpactRecording::OutcomesOnly)
-            .unwrap();
-        (
-            o.attached.outcome.launch,
-            o.attached.outcome.stats.rhs_evaluations,
-        )
-    } else {
-        let m = FreeBodyImpact::new(
-            &HeadParams::default(),
-            &BallParams::default(),
-            &ImpactParams::default(),
-            9.81,
-        )
-        .unwrap()
-        .with_solver(solver.clone());
-        let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
-        (o.launch, o.stats.rhs_evaluations)
+        return full_club_launch_and_evaluations(FullClubShaft::Rigid, None, solver, d);
     }
+    let m = FreeBodyImpact::new(
+        &HeadParams::default(),
+        &BallParams::default(),
+        &ImpactParams::default(),
+        9.81,
+    )
+    .unwrap()
+    .with_solver(solver.clone());
+    let o = m.simulate(d, "d", ImpactRecording::OutcomesOnly).unwrap();
+    (o.launch, o.stats.rhs_evaluations)
 }
 
-/// Launch and right-hand-side evaluations of one full-club impact (loaded grip) with the
-/// Ritz shaft of `counts` (the flexible integration: `solver.flexible_*`).
-pub fn ritz_club_launch_and_evaluations(
-    counts: golfsim::shaft::RitzCounts,
+/// Launch and right-hand-side evaluations of one full-club impact of the default club and
+/// ball (loaded grip) with `shaft`, and the Ritz shaft's `counts` if given (a flexible shaft
+/// integrates with `solver.flexible_*`).
+pub fn full_club_launch_and_evaluations(
+    shaft: FullClubShaft,
+    counts: Option<golfsim::shaft::RitzCounts>,
     solver: &ImpactSolverParams,
     d: &Delivery,
 ) -> (Launch, usize) {
     let mut impact = ImpactParams::default();
-    impact.full_club.ritz_coordinates = counts;
+    impact.full_club.shaft = shaft;
+    if let Some(c) = counts {
+        impact.full_club.ritz_coordinates = c;
+    }
     let club = FullClubImpact::new(
         &ClubParams::default(),
         &BallParams::default(),
