@@ -283,7 +283,12 @@ fn flexible_full_club_exp_rk4_default_and_ros34pw2_match_dp45_within_0p01_kmh_1_
             .then(|| run(with(Method::DormandPrince45, DP45_RTOL, DP45_ATOL)));
         let mut evaluations = Vec::new();
         for (name, method, rtol, atol) in [
-            ("exp_rk4 (default)", Method::ExpRk4, 5e-5, 1e-6),
+            (
+                "exp_rk4 (default)",
+                default.flexible_method,
+                default.flexible_rtol,
+                default.flexible_atol,
+            ),
             ("ROS34PW2", Method::Ros34pw2, 1e-5, 1e-5),
         ] {
             let w = run(with(method, rtol, atol));

@@ -201,13 +201,17 @@ struct OpFn<const R: usize> {
 }
 
 impl<const R: usize> OpFn<R> {
+    /// Zero (`g0 = 0`, no low-rank part).
+    const ZERO: Self = Self {
+        g0: 0.0,
+        c: SMatrix::from_array_storage(nalgebra::ArrayStorage([[0.0; R]; R])),
+    };
+
     /// The identity (`g0 = 1`, no low-rank part).
-    fn identity() -> Self {
-        Self {
-            g0: 1.0,
-            c: SMatrix::zeros(),
-        }
-    }
+    const IDENTITY: Self = Self {
+        g0: 1.0,
+        ..Self::ZERO
+    };
 
     /// `phi_k(c h L)` from the `phi`s of `Z_c = c h Q P`: `1/k! I + c h P phi_{k+1}(Z_c) Q`.
     fn phi(k: usize, ch: f64, z: &Phi<R>) -> Self {
@@ -218,10 +222,7 @@ impl<const R: usize> OpFn<R> {
     }
 
     fn combine(terms: &[(f64, OpFn<R>)]) -> Self {
-        let mut out = OpFn {
-            g0: 0.0,
-            c: SMatrix::zeros(),
-        };
+        let mut out = Self::ZERO;
         for (w, f) in terms {
             out.g0 += w * f.g0;
             out.c += f.c * *w;
@@ -529,7 +530,7 @@ fn attempt<S: OdeSystem + ?Sized, const R: usize>(
     let q3 = combine_into(
         fac,
         &[
-            (1.0, &OpFn::identity(), Term::new(&head[2], q2)),
+            (1.0, &OpFn::IDENTITY, Term::new(&head[2], q2)),
             (h, &co.phi2_half, Term::new(&st.d[2], st.qd[2])),
         ],
         &mut tail[0],
@@ -552,7 +553,7 @@ fn attempt<S: OdeSystem + ?Sized, const R: usize>(
     let q5 = combine_into(
         fac,
         &[
-            (1.0, &OpFn::identity(), Term::new(&head[2], q2)),
+            (1.0, &OpFn::IDENTITY, Term::new(&head[2], q2)),
             (h, &co.a52, Term::new(&st.sum, q_sum)),
             (h, &co.a54, Term::new(&st.d[4], st.qd[4])),
         ],
