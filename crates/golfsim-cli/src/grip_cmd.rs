@@ -35,7 +35,8 @@ t_s (or t_ms): time, strictly increasing, steps <= --max-time-step\n  \
 x_m, y_m, z_m (or _mm, _in): the grip point (lead hand, on the shaft axis) in the world\n  \
 rot_y_deg, rot_x_deg, rot_z_deg (or _rad): the grip frame R_WG = R_Y(rot_y) R_X(rot_x) R_Z(rot_z)\n\
 The grip frame: Z_G up the shaft to the butt, X_G in the plane of X_C and Z_C of a square head.\n\
-Every row needs all seven values (finite). Example: models/grip_swing_example.csv."
+Every row needs all seven values (finite); between rows the grip moves at most 50 m/s and \
+turns at most 300 rad/s. Example: models/grip_swing_example.csv."
 )]
 pub struct GripArgs {
     #[command(flatten)]
@@ -47,15 +48,26 @@ pub struct GripArgs {
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     at: Option<f64>,
     /// Largest time step between rows of the file (s); a larger one is a gap (an error).
-    #[arg(long, value_name = "SECONDS", default_value_t = 0.01)]
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.01,
+        allow_hyphen_values = true
+    )]
     max_time_step: f64,
     /// The grip point's distance below the butt (m unless a unit is given: 50mm).
-    #[arg(long, value_parser = quantity(Quantity::Length), default_value = "0.050")]
+    #[arg(
+        long,
+        value_parser = quantity(Quantity::Length),
+        default_value = "0.050",
+        allow_hyphen_values = true
+    )]
     grip_point: f64,
     /// The shaft's discretisation.
     #[arg(long, value_enum, default_value_t = Discretisation::Ritz)]
     shaft_model: Discretisation,
-    /// Ritz coordinates per direction (uABCD, e.g. u0111); default the scenario's.
+    /// Ritz coordinates per direction (uABCD, e.g. u0111, or four counts, e.g. [0,12,12,12]);
+    /// default the scenario's.
     #[arg(long, value_name = "uABCD")]
     coordinates: Option<String>,
     /// Segments of the chain.
@@ -73,14 +85,23 @@ pub struct GripArgs {
     out: Option<PathBuf>,
 }
 
+/// `--coordinates`: uABCD or four counts, checked as the scenario's counts are.
 fn parse_counts(s: &str) -> Result<RitzCounts> {
-    let v: RitzCounts = serde_json::from_value(serde_json::Value::String(s.to_string()))
-        .with_context(|| format!("--coordinates = {s}: expected uABCD (e.g. u0111)"))?;
-    Ok(v)
+    let counts = RitzCounts::parse(s).map_err(|e| anyhow::anyhow!("--coordinates: {e}"))?;
+    let mut v = golfsim::error::Validator::new();
+    counts.validate("--coordinates", &mut v);
+    v.finish()?;
+    Ok(counts)
 }
 
 pub fn run(args: &GripArgs) -> Result<ExitCode> {
     let scenario = args.common.load_scenario()?;
+    if !(args.max_time_step > 0.0 && args.max_time_step.is_finite()) {
+        anyhow::bail!(
+            "--max-time-step = {} s: must be finite and > 0",
+            args.max_time_step
+        );
+    }
     let rules = KinematicsRules {
         max_time_step_s: args.max_time_step,
         ..Default::default()

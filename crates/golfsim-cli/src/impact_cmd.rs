@@ -95,8 +95,9 @@ pub struct ImpactArgs {
     /// impact.full_club.shaft, ritz).
     #[arg(long, value_enum)]
     shaft_model: Option<ShaftArg>,
-    /// With --club full-club and the Ritz shaft: coordinates per direction, uABCD (default:
-    /// the scenario's impact.full_club.ritz_coordinates, u0666).
+    /// With --club full-club and the Ritz shaft: coordinates per direction, uABCD or four
+    /// counts such as [0,12,12,12] (default: the scenario's impact.full_club.ritz_coordinates,
+    /// u0666).
     #[arg(long, value_name = "uABCD")]
     shaft_coordinates: Option<String>,
     /// With --club full-club: the grip through the contact (default: the scenario's
@@ -302,8 +303,12 @@ fn run_full_club(args: &ImpactArgs, scenario: &mut Scenario) -> Result<ExitCode>
         };
     }
     if let Some(f) = args.grip_force {
-        if !(f.is_finite() && f >= 0.0) {
-            bail!("--grip-force = {f}: must be finite and >= 0 (N, a pull towards the butt)");
+        let max = golfsim::impact::full_club::MAX_GRIP_FORCE_N;
+        if !(f.is_finite() && (0.0..=max).contains(&f)) {
+            bail!(
+                "--grip-force = {}: must be within [0, {max}] (N, a pull towards the butt)",
+                golfsim::error::shown(f)
+            );
         }
         if fc.grip == GripCondition::Free {
             bail!("--grip-force {f} contradicts --grip free");

@@ -126,10 +126,24 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_text(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error and its causes, `: `-separated, leaving out a cause whose text the message
+/// already holds (most of the library's errors print their source themselves).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
@@ -173,4 +187,42 @@ fn defaults_toml() -> String {
         env!("CARGO_PKG_VERSION"),
         Scenario::default().to_toml()
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::error_text;
+
+    /// An error that prints its source and also returns it, as the library's do.
+    #[derive(Debug)]
+    struct Writes {
+        source: std::io::Error,
+    }
+
+    impl std::fmt::Display for Writes {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "cannot write out.csv: {}", self.source)
+        }
+    }
+
+    impl std::error::Error for Writes {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.source)
+        }
+    }
+
+    #[test]
+    fn a_cause_the_message_already_prints_is_not_repeated_and_a_context_gets_its_cause() {
+        let io = || std::io::Error::new(std::io::ErrorKind::NotFound, "no such directory");
+        let printed = anyhow::Error::new(Writes { source: io() });
+        assert_eq!(
+            error_text(&printed),
+            "cannot write out.csv: no such directory"
+        );
+        let context = anyhow::Error::new(io()).context("reading the deliveries");
+        assert_eq!(
+            error_text(&context),
+            "reading the deliveries: no such directory"
+        );
+    }
 }

@@ -94,3 +94,50 @@ fn bad_grip_files_fail_naming_line_and_column_and_write_nothing() {
     assert!(err.contains("line 6, column t_s = 0.2: a gap of"), "{err}");
     assert!(!outdir.exists(), "no output on error");
 }
+
+#[test]
+fn bad_options_fail_naming_the_option_value_and_rule_once_and_write_nothing() {
+    let dir = temp_dir("bad_options");
+    let outdir = dir.join("out");
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--coordinates", "u0000"],
+            "--coordinates = u0000: needs at least one coordinate in some direction",
+        ),
+        (
+            &["--coordinates", "[0,1,1]"],
+            "nor four counts (e.g. \"[0, 12, 12, 12]\"",
+        ),
+        (
+            &["--sample-dt", "1e-9"],
+            "sample_dt_s = 1e-9 s: gives 1.008e9 history samples over the motion's 1.0080 s; \
+             at most 200000",
+        ),
+        (&["--rtol", "1"], "rtol = 1: must be within (1e-14, 1e-2)"),
+        (
+            &["--max-time-step", "-1"],
+            "--max-time-step = -1 s: must be finite and > 0",
+        ),
+        (
+            &["--grip-point", "-5"],
+            "golfer.grip.point_from_butt_m = -5: must be within [0, 1.12]",
+        ),
+    ];
+    for (extra, expected) in cases {
+        let mut args = vec![
+            "grip-driven",
+            "--grip-kinematics",
+            EXAMPLE,
+            "--out",
+            outdir.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = golfsim(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(expected), "{extra:?}: {err}");
+        // The message is said once (the causes are not repeated after it).
+        assert_eq!(err.matches(expected).count(), 1, "{extra:?}: {err}");
+        assert!(!outdir.exists(), "{extra:?}: no output on error");
+    }
+}

@@ -99,7 +99,19 @@ fn bad_deliveries_fail_naming_the_option_the_value_and_the_rule() {
         ),
         (
             vec!["--club", "full-club", "--grip-force", "-5"],
-            "--grip-force = -5: must be finite and >= 0",
+            "--grip-force = -5: must be within [0, 5000]",
+        ),
+        (
+            vec!["--club", "full-club", "--grip-force", "1e30"],
+            "--grip-force = 1e30: must be within [0, 5000]",
+        ),
+        (
+            vec!["--club", "full-club", "--shaft-coordinates", "u0000"],
+            "impact.full_club.ritz_coordinates = u0000: needs at least one coordinate",
+        ),
+        (
+            vec!["--club-speed", "1e300"],
+            "--club-speed [m/s] = 1e300: must be > 0 and at most 90",
         ),
         (
             vec!["--club", "full-club", "--club-speed", "0"],
@@ -141,6 +153,24 @@ fn bad_deliveries_fail_naming_the_option_the_value_and_the_rule() {
         err.contains("club.head.inertia_*_kg_m2") && err.contains("triangle inequality"),
         "{err}"
     );
+    // A tee higher than the rules allow (4 in), and a grip no club has.
+    std::fs::write(
+        &file,
+        "[impact.ball_position]\ntee_height_mm = 120\n[club.shaft.grip]\nmass_kg = 1e30\n",
+    )
+    .unwrap();
+    let out = golfsim(&["impact", "--scenario", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("impact.ball_position.tee_height_mm = 120: must be within [0, 101.6]"),
+        "{err}"
+    );
+    assert!(
+        err.contains("club.shaft.grip.mass_kg = 1e30: must be within [0, 1]"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
 }
 
 #[test]

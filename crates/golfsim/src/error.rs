@@ -14,13 +14,23 @@ pub struct Violation {
 }
 
 impl Violation {
-    /// A violation of `rule` by `path = value`.
+    /// A violation of `rule` by `path = value` (a number's long plain form shortened, as
+    /// [`shown`] does).
     pub fn new(path: impl Into<String>, value: impl fmt::Display, rule: impl Into<String>) -> Self {
         Self {
             path: path.into(),
-            value: value.to_string(),
+            value: compact(value.to_string()),
             rule: rule.into(),
         }
+    }
+}
+
+/// `text` itself, or in exponent form if it is a number whose plain form is longer than 20
+/// characters.
+fn compact(text: String) -> String {
+    match text.parse::<f64>() {
+        Ok(x) if text.len() > 20 => shown(x),
+        _ => text,
     }
 }
 
@@ -51,6 +61,17 @@ impl fmt::Display for ValidationError {
     }
 }
 
+/// A number as a violation shows it: as Rust prints it, or in exponent form where that is
+/// shorter than a 20-character plain form (`1e300`, not 301 digits).
+pub fn shown(value: f64) -> String {
+    let plain = value.to_string();
+    if plain.len() > 20 {
+        format!("{value:e}")
+    } else {
+        plain
+    }
+}
+
 /// Collects violations while a description is checked.
 #[derive(Debug, Default)]
 pub struct Validator {
@@ -70,11 +91,7 @@ impl Validator {
         value: impl fmt::Display,
         rule: impl Into<String>,
     ) {
-        self.violations.push(Violation {
-            path: path.into(),
-            value: value.to_string(),
-            rule: rule.into(),
-        });
+        self.violations.push(Violation::new(path, value, rule));
     }
 
     /// `value` must be finite.
@@ -82,7 +99,7 @@ impl Validator {
         if value.is_finite() {
             true
         } else {
-            self.push(path, value, "must be a finite number");
+            self.push(path, shown(value), "must be a finite number");
             false
         }
     }
@@ -90,28 +107,36 @@ impl Validator {
     /// `value` must be finite and > `bound`.
     pub fn greater(&mut self, path: &str, value: f64, bound: f64) {
         if self.finite(path, value) && value <= bound {
-            self.push(path, value, format!("must be > {bound}"));
+            self.push(path, shown(value), format!("must be > {bound}"));
         }
     }
 
     /// `value` must be finite and >= `bound`.
     pub fn at_least(&mut self, path: &str, value: f64, bound: f64) {
         if self.finite(path, value) && value < bound {
-            self.push(path, value, format!("must be >= {bound}"));
+            self.push(path, shown(value), format!("must be >= {bound}"));
         }
     }
 
     /// `value` must be finite and within `[low, high]`.
     pub fn within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if self.finite(path, value) && !(low..=high).contains(&value) {
-            self.push(path, value, format!("must be within [{low}, {high}]"));
+            self.push(
+                path,
+                shown(value),
+                format!("must be within [{low}, {high}]"),
+            );
         }
     }
 
     /// `value` must be finite and within the open interval `(low, high)`.
     pub fn strictly_within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if self.finite(path, value) && !(value > low && value < high) {
-            self.push(path, value, format!("must be within ({low}, {high})"));
+            self.push(
+                path,
+                shown(value),
+                format!("must be within ({low}, {high})"),
+            );
         }
     }
 
@@ -171,5 +196,22 @@ mod tests {
             e.to_string(),
             "club.head.mass_kg = -0.2: must be > 0\nball.speed = NaN: must be a finite number"
         );
+    }
+
+    #[test]
+    fn a_huge_or_tiny_value_is_shown_in_exponent_form_not_in_hundreds_of_digits() {
+        let mut v = Validator::new();
+        v.within("delivery.club_speed_mps", 1e300, 0.0, 90.0);
+        v.greater("impact.solver.rtol", -1e-300, 0.0);
+        v.push("drive.longest_tee_m", 1e30, "must be within (0, 0.1016]");
+        let e = v.finish().unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "delivery.club_speed_mps = 1e300: must be within [0, 90]\n\
+             impact.solver.rtol = -1e-300: must be > 0\n\
+             drive.longest_tee_m = 1e30: must be within (0, 0.1016]"
+        );
+        assert_eq!(shown(0.00000001), "0.00000001");
+        assert_eq!(shown(5234000000.0), "5234000000");
     }
 }

@@ -218,6 +218,7 @@ fn default_params_validate_and_round_trip_toml() {
 fn validation_names_field_value_and_rule() {
     let mut p = GolferParams {
         mass_kg: -73.0,
+        height_m: 1e6,
         ..GolferParams::default()
     };
     p.segment_table.hand.mass_percent = 6.1;
@@ -227,7 +228,8 @@ fn validation_names_field_value_and_rule() {
     p.spine_tilt_deg = f64::NAN;
     let e = p.check("golfer").unwrap_err().to_string();
     for expected in [
-        "golfer.mass_kg = -73: must be > 0",
+        "golfer.mass_kg = -73: must be within [25, 250]",
+        "golfer.height_m = 1000000: must be within [1.2, 2.3]",
         "golfer.segment_table.hand.mass_percent = 6.1: must be < forearm.mass_percent = 1.62",
         "golfer.generators.shoulder.eccentric_ratio = 1: must be > 1",
         "golfer.generators.pelvis.tau_act_ms = 50: must be <= tau_deact_ms = 40",

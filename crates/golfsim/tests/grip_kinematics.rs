@@ -109,6 +109,39 @@ fn too_few_rows_missing_columns_and_wrapped_angles_are_errors() {
 }
 
 #[test]
+fn a_grip_faster_than_50_mps_or_turning_faster_than_300_radps_is_a_unit_mistake_named_by_line() {
+    // Millimetres in the _m columns: 100 "m" to 101 "m" in 1 ms is 1000 m/s.
+    let mm = GOOD
+        .replace("0.1,0.2,1.0", "100,200,1000")
+        .replace("0.002,100,200,1000", "0.002,101,200,1000");
+    let e = error(&mm);
+    assert!(
+        e.contains("grip.csv line 5, columns x, y, z = [101.0, 200.0, 1000.0]: the grip moves at 1.0000e3 m/s from line 4 (more than 50 m/s)"),
+        "{e}"
+    );
+    // Degrees in a _rad column: 1 "rad" a millisecond is 1000 rad/s.
+    let deg = GOOD.replace("rot_y_deg", "rot_y_rad");
+    let e = error(&deg);
+    assert!(
+        e.contains("grip.csv line 4, columns rot_y, rot_x, rot_z")
+            && e.contains(
+                "the grip frame turns at 1.0000e3 rad/s from line 3 (more than 300 rad/s)"
+            ),
+        "{e}"
+    );
+    // The same motion in its real units is accepted, and the limits are the rules' fields.
+    assert!(read(GOOD).is_ok());
+    let lax = KinematicsRules {
+        max_speed_mps: 2000.0,
+        max_rotation_rate_radps: 2000.0,
+        max_angle_jump_rad: 2.0,
+        ..Default::default()
+    };
+    assert!(GripKinematics::from_csv_reader(mm.as_bytes(), "grip.csv", &lax).is_ok());
+    assert!(GripKinematics::from_csv_reader(deg.as_bytes(), "grip.csv", &lax).is_ok());
+}
+
+#[test]
 fn from_samples_unwraps_and_drops_repeated_times() {
     let pi = std::f64::consts::PI;
     let k = GripKinematics::from_samples([

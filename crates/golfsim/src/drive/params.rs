@@ -28,7 +28,7 @@ pub struct SwingParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DriveParams {
-    /// Longest tee [m]. Default 0.1016 (4 in, the rules' limit).
+    /// Longest tee [m], at most the rules' limit. Default 0.1016 (4 in, the rules' limit).
     pub longest_tee_m: f64,
     /// How deep the tee is pushed into the ground [m]; the ball's lowest point can sit at
     /// most `longest_tee_m - tee_depth_m` above the ground. Default 0: the reference work
@@ -129,7 +129,15 @@ impl DriveParams {
     /// Checks every field; `path` names the section (`drive`).
     pub fn validate(&self, path: &str, v: &mut Validator) {
         let p = |f: &str| format!("{path}.{f}");
-        v.greater(&p("longest_tee_m"), self.longest_tee_m, 0.0);
+        if v.finite(&p("longest_tee_m"), self.longest_tee_m)
+            && !(self.longest_tee_m > 0.0 && self.longest_tee_m <= LONGEST_LEGAL_TEE_M)
+        {
+            v.push(
+                p("longest_tee_m"),
+                self.longest_tee_m,
+                format!("must be within (0, {LONGEST_LEGAL_TEE_M}] (the rules' longest tee, 4 in)"),
+            );
+        }
         v.within(&p("tee_depth_m"), self.tee_depth_m, 0.0, self.longest_tee_m);
         v.finite(&p("min_ball_distance_m"), self.min_ball_distance_m);
         v.strictly_within(&p("max_face_angle_deg"), self.max_face_angle_deg, 0.0, 90.0);

@@ -65,8 +65,8 @@ pub struct RunParams {
     /// Most hops before the ball is put on the ground regardless [-]. Default 50 (a safeguard;
     /// the height rule ends typical runs after fewer than 10).
     pub max_bounces: usize,
-    /// Time between path samples during hops, slide and roll [s]; 0 keeps only the contact,
-    /// phase-change and rest points. Default 0.02.
+    /// Time between path samples during hops, slide and roll [s], within `[1e-4, 1]`; 0
+    /// keeps only the contact, phase-change and rest points. Default 0.02.
     pub path_sample_interval_s: f64,
 }
 
@@ -171,8 +171,8 @@ impl RunParams {
         check(
             "path_sample_interval_s",
             p.path_sample_interval_s,
-            p.path_sample_interval_s >= 0.0,
-            "must be finite and >= 0",
+            p.path_sample_interval_s == 0.0 || (1e-4..=1.0).contains(&p.path_sample_interval_s),
+            "must be 0 (no samples) or within [1e-4, 1] s, as flight.trajectory_interval_s",
         );
         // The restitution curve must stay in [0, 1] on [0, limit]: check the ends and the vertex.
         let all_finite = [

@@ -126,9 +126,11 @@ impl Default for GripParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GolferParams {
-    /// Body height `H` [m]. Default 1.74 (de Leva's reference subject, 1.741 m).
+    /// Body height `H` [m], within [1.2, 2.3] (a child's to the tallest players'; de Leva's
+    /// adult proportions are scaled, not extrapolated further). Default 1.74 (de Leva's
+    /// reference subject, 1.741 m).
     pub height_m: f64,
-    /// Body mass `m` [kg]. Default 73.0 (de Leva's reference subject).
+    /// Body mass `m` [kg], within [25, 250]. Default 73.0 (de Leva's reference subject).
     pub mass_kg: f64,
     /// Body segment parameters. Default de Leva 1996 (08-data.md).
     pub segment_table: SegmentTable,
@@ -180,8 +182,10 @@ impl GolferParams {
                 format!("{path}.{f}")
             }
         };
-        v.greater(&p("height_m"), self.height_m, 0.0);
-        v.greater(&p("mass_kg"), self.mass_kg, 0.0);
+        // Human bodies: the scaled segment table means nothing for a 1e6 m golfer (the address
+        // pose then fails deep in its inverse kinematics instead of here).
+        v.within(&p("height_m"), self.height_m, 1.2, 2.3);
+        v.within(&p("mass_kg"), self.mass_kg, 25.0, 250.0);
         self.segment_table.validate(&p("segment_table"), v);
         v.greater(&p("shoulder_offset_m"), self.shoulder_offset_m, 0.0);
         v.strictly_within(&p("spine_tilt_deg"), self.spine_tilt_deg, 0.0, 90.0);

@@ -155,7 +155,8 @@ pub struct ImpactParams {
 #[serde(default, deny_unknown_fields)]
 pub struct BallRestParams {
     /// Tee height: the ball's lowest point above the ground [mm]. Default 25.4 (1 in): an
-    /// estimate of a common driver tee height; no source. The rules allow at most 101.6.
+    /// estimate of a common driver tee height; no source. At most 101.6, the rules' longest
+    /// tee (Rules of Golf, Equipment Rules, tees: 4 in).
     pub tee_height_mm: f64,
 }
 
@@ -173,11 +174,12 @@ impl ImpactParams {
         self.contact.validate(&format!("{path}.contact"), v);
         self.solver.validate(&format!("{path}.solver"), v);
         self.full_club.validate(&format!("{path}.full_club"), v);
+        // The rules' longest tee (4 in) bounds the ball's lowest point from above.
         v.within(
             &format!("{path}.ball_position.tee_height_mm"),
             self.ball_position.tee_height_mm,
             0.0,
-            500.0,
+            crate::drive::LONGEST_LEGAL_TEE_M * 1e3,
         );
     }
 }

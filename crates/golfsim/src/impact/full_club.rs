@@ -80,8 +80,9 @@ pub struct FullClubParams {
     /// Grip point below the butt [m] (the beam's clamp). Default 0.050, the golfer's lead-hand
     /// grip point (03-club.md).
     pub grip_from_butt_m: f64,
-    /// The pull along the shaft axis with `grip = "loaded"` [N], towards the butt. Default
-    /// negative: estimated from the delivery (module documentation).
+    /// The pull along the shaft axis with `grip = "loaded"` [N], towards the butt, at most
+    /// [`MAX_GRIP_FORCE_N`]. Default negative: estimated from the delivery (module
+    /// documentation).
     pub grip_force_n: f64,
     /// Distance from the grip to the swing centre for the estimated pull [m]. Default 0.60:
     /// about a lead arm's length (an estimate; no source).
@@ -120,7 +121,17 @@ impl FullClubParams {
             0.0,
             0.5,
         );
-        v.finite(&format!("{path}.grip_force_n"), self.grip_force_n);
+        let f = self.grip_force_n;
+        if v.finite(&format!("{path}.grip_force_n"), f) && f > MAX_GRIP_FORCE_N {
+            v.push(
+                format!("{path}.grip_force_n"),
+                crate::error::shown(f),
+                format!(
+                    "must be at most {MAX_GRIP_FORCE_N} N (negative: estimated from the \
+                     delivery, 386.5 N at 50.5 m/s and about 740 N at 70 m/s)"
+                ),
+            );
+        }
         v.within(
             &format!("{path}.swing_centre_to_grip_m"),
             self.swing_centre_to_grip_m,
@@ -162,6 +173,10 @@ pub struct FullClubImpact {
     params: FullClubParams,
     tee_height_m: f64,
 }
+
+/// The largest grip pull accepted [N]: about seven times the pull this module estimates for
+/// a 70 m/s delivery (the centripetal pull grows with the square of the club speed).
+pub const MAX_GRIP_FORCE_N: f64 = 5000.0;
 
 /// A full-club impact's outputs.
 #[derive(Clone, Debug, PartialEq)]

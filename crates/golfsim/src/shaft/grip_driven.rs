@@ -91,6 +91,10 @@ pub enum DeliveryAt {
     Time(f64),
 }
 
+/// The most history samples a run records (about 50 MB of samples; a 1 s motion at 5 us):
+/// a finer `sample_dt_s` is an error, not an allocation that fails.
+pub const MAX_HISTORY_SAMPLES: usize = 200_000;
+
 /// Why a grip-driven run failed.
 #[derive(Debug, thiserror::Error)]
 pub enum GripDrivenError {
@@ -694,12 +698,40 @@ impl GripDrivenClub {
         progress: &dyn Fn(f64),
     ) -> Result<GripDrivenRun, GripDrivenError> {
         let (t0, t1) = self.t_span_s;
-        if options.sample_dt_s.is_nan() || options.sample_dt_s <= 0.0 {
-            return Err(GripDrivenError::Invalid {
-                field: "sample_dt_s".into(),
-                value: options.sample_dt_s.to_string(),
-                rule: "must be > 0".into(),
-            });
+        let invalid = |field: &str, value: String, rule: String| GripDrivenError::Invalid {
+            field: field.into(),
+            value,
+            rule,
+        };
+        if !(options.sample_dt_s > 0.0 && options.sample_dt_s.is_finite()) {
+            let rule = "must be finite and > 0".into();
+            return Err(invalid(
+                "sample_dt_s",
+                options.sample_dt_s.to_string(),
+                rule,
+            ));
+        }
+        let samples = (t1 - t0) / options.sample_dt_s;
+        if samples > MAX_HISTORY_SAMPLES as f64 {
+            return Err(invalid(
+                "sample_dt_s",
+                format!("{:e} s", options.sample_dt_s),
+                format!(
+                    "gives {samples:.3e} history samples over the motion's {:.4} s; at most \
+                     {MAX_HISTORY_SAMPLES} (a spacing of at least {:.3e} s)",
+                    t1 - t0,
+                    (t1 - t0) / MAX_HISTORY_SAMPLES as f64
+                ),
+            ));
+        }
+        // The impact solver's ranges (`impact.solver`): looser than 1e-2 is no solution.
+        if !(options.rtol > 1e-14 && options.rtol < 1e-2) {
+            let rule = "must be within (1e-14, 1e-2)".into();
+            return Err(invalid("rtol", options.rtol.to_string(), rule));
+        }
+        if !(options.atol >= 0.0 && options.atol < 1e-2) {
+            let rule = "must be within [0, 1e-2)".into();
+            return Err(invalid("atol", options.atol.to_string(), rule));
         }
         if let DeliveryAt::Time(t) = options.delivery_at {
             if !(t >= t0 && t <= t1) {

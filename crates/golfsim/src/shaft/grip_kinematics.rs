@@ -20,7 +20,9 @@
 //! column present, a number and finite; time strictly increasing; no gap: consecutive times
 //! at most [`KinematicsRules::max_time_step_s`] apart (default 10 ms); no angle jumping by
 //! more than [`KinematicsRules::max_angle_jump_rad`] between rows (90 deg: a wrapped angle,
-//! unwrap it); at least [`MIN_ROWS`] rows.
+//! unwrap it); the grip point no faster than [`KinematicsRules::max_speed_mps`] (50 m/s) and
+//! the grip frame turning no faster than [`KinematicsRules::max_rotation_rate_radps`]
+//! (300 rad/s) between rows (a unit mistake otherwise); at least [`MIN_ROWS`] rows.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -54,6 +56,15 @@ pub struct KinematicsRules {
     /// Largest change of an Euler angle between consecutive rows [rad]. Default `pi/2`: more
     /// is a wrap-around (-179 deg to +179 deg), which the spline would turn into a spin.
     pub max_angle_jump_rad: f64,
+    /// Largest mean speed of the grip point between consecutive rows [m/s]. Default 50:
+    /// more than three times the 14.8 m/s of the shipped example, itself the grip of a swing
+    /// faster than any golfer's (docs/shaft.md); a faster grip is a unit mistake (millimetres
+    /// in a `_m` column) or a typing error.
+    pub max_speed_mps: f64,
+    /// Largest mean rotation rate of the grip frame between consecutive rows [rad/s] (the
+    /// angle of the relative rotation over the time step, free of the Euler angles'
+    /// singularity). Default 300: more than four times the example's 65 rad/s.
+    pub max_rotation_rate_radps: f64,
 }
 
 impl Default for KinematicsRules {
@@ -61,8 +72,18 @@ impl Default for KinematicsRules {
         Self {
             max_time_step_s: 0.01,
             max_angle_jump_rad: std::f64::consts::FRAC_PI_2,
+            max_speed_mps: 50.0,
+            max_rotation_rate_radps: 300.0,
         }
     }
+}
+
+/// `R_WG = R_Y(a) R_X(b) R_Z(c)` of Y-X-Z Euler angles `[a, b, c]`.
+fn rotation_yxz(e: &[f64; 3]) -> nalgebra::Rotation3<f64> {
+    use nalgebra::{Rotation3, Vector3};
+    Rotation3::from_axis_angle(&Vector3::y_axis(), e[0])
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), e[1])
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), e[2])
 }
 
 /// Why a grip-kinematics file could not be read.
@@ -257,6 +278,38 @@ impl GripKinematics {
                     ));
                 }
                 let prev = out.euler_yxz_rad.last().expect("rows are pushed together");
+                let dt = t - t_prev;
+                if dt > 0.0 {
+                    let p0 = out.positions_m.last().expect("rows are pushed together");
+                    let dp = [row[1] - p0[0], row[2] - p0[1], row[3] - p0[2]];
+                    let speed = dp.iter().map(|d| d * d).sum::<f64>().sqrt() / dt;
+                    if speed > rules.max_speed_mps {
+                        violations.push(Violation::new(
+                            format!("{file} line {line}, columns x, y, z"),
+                            format!("{:?}", [row[1], row[2], row[3]]),
+                            format!(
+                                "the grip moves at {speed:.4e} m/s from line {prev_line} (more \
+                                 than {} m/s): millimetres in a _m column, or a typing error?",
+                                rules.max_speed_mps
+                            ),
+                        ));
+                    }
+                    let e = [row[4], row[5], row[6]];
+                    let turn = (rotation_yxz(prev).transpose() * rotation_yxz(&e)).angle();
+                    if turn / dt > rules.max_rotation_rate_radps {
+                        violations.push(Violation::new(
+                            format!("{file} line {line}, columns rot_y, rot_x, rot_z"),
+                            format!("{:?} deg", e.map(f64::to_degrees)),
+                            format!(
+                                "the grip frame turns at {:.4e} rad/s from line {prev_line} \
+                                 (more than {} rad/s): degrees in a _rad column, or a typing \
+                                 error?",
+                                turn / dt,
+                                rules.max_rotation_rate_radps
+                            ),
+                        ));
+                    }
+                }
                 for a in 0..3 {
                     let jump = row[4 + a] - prev[a];
                     if jump.abs() > rules.max_angle_jump_rad {

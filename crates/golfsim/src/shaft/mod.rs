@@ -41,7 +41,8 @@ pub const MAX_COORDINATES_PER_DIRECTION: usize = 12;
 pub struct ShaftParams {
     /// Shaft length from the butt to the tip [m]. Default 1.12 (44 in, 08-data.md).
     pub length_m: f64,
-    /// Mean density of the laminate [kg/m^3]. Default 1480 (08-data.md).
+    /// Mean density of the laminate [kg/m^3], below 22,600 (osmium, the densest element).
+    /// Default 1480 (08-data.md).
     pub density_kg_per_m3: f64,
     /// Cross-sectional (wall) area `A(x)` [m^2]; mass per length is `density * A`.
     /// Default: the tapered tube of [`TaperedTube::default`] (linear in `x`).
@@ -57,8 +58,9 @@ pub struct ShaftParams {
     pub torsional_stiffness_nm2: Profile,
     /// Axial stiffness `EA(x)` [N]. Default: `E_x * A(x)` of the tapered tube.
     pub axial_stiffness_n: Profile,
-    /// Factor on `EI` [-]. Default 1.0: the default profile is itself calibrated; the 1.5 of
-    /// the reference work belongs to its manufacturer profile only (03-club.md).
+    /// Factor on `EI` [-], within [0.01, 100]. Default 1.0: the default profile is itself
+    /// calibrated; the 1.5 of the reference work belongs to its manufacturer profile only
+    /// (03-club.md).
     pub bending_stiffness_scale: f64,
     /// Stiffness-proportional damping coefficient: damping matrix `beta * K` [s], for
     /// bending, torsion and axial alike. Default 0.006 (03-club.md, identified with u0111).
@@ -66,8 +68,8 @@ pub struct ShaftParams {
     /// The grip's mass, spread uniformly over the top of the shaft (no stiffness).
     pub grip: GripParams,
     /// Ritz coordinates per direction, `uABCD` (axial, bending v, bending w, torsion):
-    /// `"u0111"` or `[0, 1, 1, 1]`. Default `u0333`, from the convergence study in
-    /// `docs/shaft.md`.
+    /// `"u0111"` or `[0, 1, 1, 1]`, each at most 12 and at least one in all (none is the
+    /// rigid shaft). Default `u0333`, from the convergence study in `docs/shaft.md`.
     pub coordinates: RitzCounts,
 }
 
@@ -81,14 +83,14 @@ impl Default for ShaftParams {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GripParams {
-    /// Grip mass [kg]; 0 leaves the grip out. Default 0.050: a standard rubber grip
-    /// (08-data.md, "about 50 g"); the default models it.
+    /// Grip mass [kg], at most 1; 0 leaves the grip out. Default 0.050: a standard rubber
+    /// grip (08-data.md, "about 50 g"); the default models it.
     pub mass_kg: f64,
     /// Length of shaft the grip covers from the butt [m]. Default 0.270 (08-data.md; a
     /// 10.5 in grip).
     pub length_m: f64,
     /// Radius of gyration of the grip's section about the shaft axis [m], for its rotary
-    /// inertia (half its square about a diameter). Default 0.0097: a rubber tube of
+    /// inertia (half its square about a diameter), at most 0.05. Default 0.0097: a rubber tube of
     /// 23 mm outer and 15 mm inner diameter, `sqrt((11.5^2 + 7.5^2)/2)` mm.
     pub radius_of_gyration_m: f64,
 }
@@ -144,18 +146,42 @@ impl RitzCounts {
         self.axial + self.bending_v + self.bending_w + self.torsion
     }
 
-    /// Parses `"u0111"` (exactly four digits after `u`).
+    /// Parses `"u0111"` (exactly four digits after `u`) or, for counts above 9, four
+    /// comma-separated counts `"[0, 12, 12, 12]"` (the brackets optional).
     pub fn parse(text: &str) -> Result<Self, String> {
-        let digits = text
-            .strip_prefix('u')
-            .filter(|d| d.len() == 4 && d.chars().all(|c| c.is_ascii_digit()))
-            .ok_or_else(|| format!("{text:?} is not uABCD notation (\"u\" and four digits, e.g. \"u0111\"); use [a, b, c, d] for counts above 9"))?;
-        let n: Vec<usize> = digits.bytes().map(|b| (b - b'0') as usize).collect();
-        Ok(Self::new(n[0], n[1], n[2], n[3]))
+        let t = text.trim();
+        if let Some(digits) = t.strip_prefix('u') {
+            if digits.len() == 4 && digits.chars().all(|c| c.is_ascii_digit()) {
+                let n: Vec<usize> = digits.bytes().map(|b| (b - b'0') as usize).collect();
+                return Ok(Self::new(n[0], n[1], n[2], n[3]));
+            }
+        } else {
+            let inner = t
+                .strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+                .unwrap_or(t);
+            let n: Vec<Option<usize>> = inner.split(',').map(|c| c.trim().parse().ok()).collect();
+            if let [Some(a), Some(b), Some(c), Some(d)] = n[..] {
+                return Ok(Self::new(a, b, c, d));
+            }
+        }
+        Err(format!(
+            "{text:?} is neither uABCD notation (\"u\" and four digits, e.g. \"u0111\") nor \
+             four counts (e.g. \"[0, 12, 12, 12]\" for counts above 9)"
+        ))
     }
 
-    /// Checks the counts against [`MAX_COORDINATES_PER_DIRECTION`].
+    /// Checks the counts against [`MAX_COORDINATES_PER_DIRECTION`], and that there is at
+    /// least one (a beam without coordinates is rigid: the rigid shaft model is that club).
     pub fn validate(&self, path: &str, v: &mut Validator) {
+        if self.total() == 0 {
+            v.push(
+                path,
+                self,
+                "needs at least one coordinate in some direction (a Ritz beam without \
+                 coordinates is rigid: use the rigid shaft model, --shaft-model rigid)",
+            );
+        }
         for (name, n) in [
             ("axial", self.axial),
             ("bending_v", self.bending_v),
@@ -231,18 +257,28 @@ impl ShaftParams {
             }
         };
         v.greater(&p("length_m"), self.length_m, 0.0);
-        v.greater(&p("density_kg_per_m3"), self.density_kg_per_m3, 0.0);
-        v.greater(
+        // Upper bounds: no material denser than osmium (22,590 kg/m^3); stiffness scaled by
+        // at most a factor of 100 either way; a grip of at most 1 kg (the default's 50 g,
+        // 08-data.md, twenty times over) with its mass within 50 mm of the axis.
+        v.strictly_within(
+            &p("density_kg_per_m3"),
+            self.density_kg_per_m3,
+            0.0,
+            22_600.0,
+        );
+        v.within(
             &p("bending_stiffness_scale"),
             self.bending_stiffness_scale,
-            0.0,
+            0.01,
+            100.0,
         );
         v.at_least(&p("damping_beta_s"), self.damping_beta_s, 0.0);
-        v.at_least(&p("grip.mass_kg"), self.grip.mass_kg, 0.0);
-        v.at_least(
+        v.within(&p("grip.mass_kg"), self.grip.mass_kg, 0.0, 1.0);
+        v.within(
             &p("grip.radius_of_gyration_m"),
             self.grip.radius_of_gyration_m,
             0.0,
+            0.05,
         );
         if self.grip.mass_kg > 0.0 {
             v.greater(&p("grip.length_m"), self.grip.length_m, 0.0);
@@ -497,6 +533,18 @@ mod tests {
         assert_eq!(b.coordinates.to_string(), "u(2,10,11,4)");
         let e = toml::from_str::<ShaftParams>("coordinates = \"u011\"").unwrap_err();
         assert!(e.to_string().contains("uABCD"), "{e}");
+        // The command line's forms: four counts, with or without brackets.
+        for text in ["[2, 10, 11, 4]", "2,10,11,4", " [2,10, 11,4] "] {
+            assert_eq!(
+                RitzCounts::parse(text),
+                Ok(RitzCounts::new(2, 10, 11, 4)),
+                "{text}"
+            );
+        }
+        for text in ["u01111", "[1, 2, 3]", "1,2,3,x", "u0a11", ""] {
+            let e = RitzCounts::parse(text).unwrap_err();
+            assert!(e.contains("four counts"), "{text}: {e}");
+        }
         let e = toml::from_str::<ShaftParams>("lenght_m = 1.0").unwrap_err();
         assert!(e.to_string().contains("lenght_m"), "typo rejected: {e}");
     }
@@ -530,6 +578,16 @@ mod tests {
         );
         assert!(
             e.contains("shaft.coordinates.bending_v = 13: must be <= 12"),
+            "{e}"
+        );
+        // No coordinates at all: a rigid beam, which the rigid shaft model is.
+        let p = ShaftParams {
+            coordinates: RitzCounts::new(0, 0, 0, 0),
+            ..Default::default()
+        };
+        let e = p.compile().unwrap_err().to_string();
+        assert!(
+            e.contains("shaft.coordinates = u0000: needs at least one coordinate"),
             "{e}"
         );
     }
