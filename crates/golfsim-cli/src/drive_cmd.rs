@@ -23,6 +23,8 @@ use crate::Common;
 pub const BEST_SWING_FILE: &str = "models/best_swing.toml";
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct DriveArgs {
     #[command(flatten)]
     common: Common,

@@ -47,6 +47,8 @@ impl Experiment {
 }
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct ExperimentArgs {
     /// Which experiment.
     #[arg(value_enum)]
@@ -70,7 +72,7 @@ pub struct ExperimentArgs {
     #[arg(long)]
     resume: bool,
     /// Worker threads (0: all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::threads)]
     threads: usize,
     /// free-body, loft: a CSV of deliveries (the columns of `golfsim impact --deliveries`;
     /// models/elite_deliveries.csv is the elite set). Default: the swing's delivery and its

@@ -34,6 +34,8 @@ pub enum Format {
 }
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct ExportArgs {
     #[command(flatten)]
     common: Common,

@@ -23,6 +23,8 @@ use serde_json::json;
 use crate::{quantity, Common};
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct FlightArgs {
     #[command(flatten)]
     common: Common,

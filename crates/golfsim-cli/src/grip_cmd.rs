@@ -29,6 +29,8 @@ pub enum Discretisation {
 
 #[derive(Args, Debug)]
 #[command(
+    // A negative number is a value to check, not an unknown flag.
+    allow_negative_numbers = true,
     after_help = "GRIP-KINEMATICS FILE (CSV, docs/shaft.md): a header row, then one row per \
 instant; lines starting with # are comments. Columns (any order, unit suffix required):\n  \
 t_s (or t_ms): time, strictly increasing, steps <= --max-time-step\n  \

@@ -52,6 +52,8 @@ pub enum GripArg {
 }
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct ImpactArgs {
     #[command(flatten)]
     common: Common,

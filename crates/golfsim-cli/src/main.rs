@@ -13,7 +13,7 @@ mod shaft_cmd;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 use golfsim::params::Scenario;
 use golfsim::units::{self, Quantity};
@@ -105,6 +105,21 @@ pub fn finish_batch(
     }
 }
 
+/// The most worker threads `--threads` accepts: far above any machine's cores, below the
+/// count where spawning them takes longer than the work (100,000 did not start in a minute).
+pub const MAX_THREADS: usize = 1024;
+
+/// A clap value parser for `--threads`: 0 (all cores) to [`MAX_THREADS`].
+pub fn threads(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("{s:?}: not a whole number >= 0"))?;
+    if n > MAX_THREADS {
+        return Err(format!("{n}: at most {MAX_THREADS} (0: all cores)"));
+    }
+    Ok(n)
+}
+
 /// A clap value parser for a quantity with an optional unit.
 pub fn quantity(q: Quantity) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync {
     move |s: &str| units::parse(s, q).map_err(|e| e.to_string())
@@ -161,8 +176,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { file } => {
-            let scenario = Scenario::load(&file)
-                .with_context(|| format!("{} is not a valid scenario", file.display()))?;
+            // The load's errors name the file ("FILE: invalid scenario: ...").
+            let scenario = Scenario::load(&file)?;
             for w in scenario.warnings() {
                 eprintln!("warning: {w}");
             }

@@ -25,6 +25,8 @@ use crate::Common;
 const YARD_M: f64 = 0.9144;
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct OptimizeArgs {
     #[command(flatten)]
     common: Common,
@@ -35,7 +37,7 @@ pub struct OptimizeArgs {
     #[arg(long)]
     budget: Option<u64>,
     /// Worker threads (0: all cores). The result does not depend on it.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::threads)]
     threads: usize,
     /// Continue the run saved in this checkpoint (its settings; --budget may raise the budget
     /// of an unfinished run).

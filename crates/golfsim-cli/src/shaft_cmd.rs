@@ -14,6 +14,8 @@ use serde_json::json;
 use crate::Common;
 
 #[derive(Args, Debug)]
+// A negative number is a value to check, not an unknown flag.
+#[command(allow_negative_numbers = true)]
 pub struct ShaftArgs {
     #[command(flatten)]
     common: Common,

@@ -145,7 +145,15 @@ fn defaults_validate_and_an_unknown_field_is_rejected() {
     std::fs::write(&file, "[ball]\nmass_kg = nan\n").unwrap();
     let out = golfsim(&["validate", file.to_str().unwrap()]);
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("ball.mass_kg"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("ball.mass_kg"), "{err}");
+    // The file is named once, at the start.
+    let name = file.to_str().unwrap();
+    assert!(
+        err.starts_with(&format!("error: {name}: invalid scenario:")),
+        "{err}"
+    );
+    assert_eq!(err.matches(name).count(), 1, "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -99,7 +99,7 @@ fn bad_grip_files_fail_naming_line_and_column_and_write_nothing() {
 fn bad_options_fail_naming_the_option_value_and_rule_once_and_write_nothing() {
     let dir = temp_dir("bad_options");
     let outdir = dir.join("out");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["--coordinates", "u0000"],
             "--coordinates = u0000: needs at least one coordinate in some direction",
@@ -121,6 +121,10 @@ fn bad_options_fail_naming_the_option_value_and_rule_once_and_write_nothing() {
         (
             &["--grip-point", "-5"],
             "golfer.grip.point_from_butt_m = -5: must be within [0, 1.12]",
+        ),
+        (
+            &["--shaft-model", "chain", "--segments", "100000"],
+            "club.chain.segments = 100000: must be within [1, 400]",
         ),
     ];
     for (extra, expected) in cases {

@@ -107,3 +107,29 @@ fn a_bad_fix_names_the_variable_and_fails() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("h_p") && err.contains("0.9"), "{err}");
 }
+
+#[test]
+fn a_thread_count_above_1024_is_refused_before_any_thread_starts() {
+    // 100,000 threads did not start within a minute before this check.
+    for cmd in [
+        &["optimize", "--budget", "2", "--threads", "100000"][..],
+        &[
+            "experiment",
+            "sweep",
+            "--param",
+            "club.head.mass_kg",
+            "--values",
+            "0.2",
+            "--threads",
+            "100000",
+        ][..],
+    ] {
+        let out = golfsim(cmd);
+        assert_eq!(out.status.code(), Some(2), "{cmd:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("'--threads <THREADS>': 100000: at most 1024 (0: all cores)"),
+            "{cmd:?}: {err}"
+        );
+    }
+}

@@ -122,6 +122,11 @@ impl std::fmt::Debug for ClubAssembly {
     }
 }
 
+/// The most segments a chain shaft may have: 400 spans of 2.6 mm on the default shaft, twenty
+/// times the default 20 (`impact.full_club.chain_segments`, `grip-driven --segments`);
+/// 100,000 did not build in a minute.
+pub const MAX_CHAIN_SEGMENTS: usize = 400;
+
 /// The stiffest elastic rate of a shaft model (see
 /// [`ClubAssembly::stiffest_elastic_rate_per_s`]).
 fn stiffest_rate_per_s(model: ShaftModel, ritz: Option<&RitzFlexibleBody>) -> f64 {
@@ -253,8 +258,12 @@ impl ClubAssembly {
             shaft.length_m(),
         );
         if let ShaftModel::Chain { segments, .. } = model {
-            if segments < 1 {
-                v.push("club.chain.segments", segments, "must be >= 1");
+            if !(1..=MAX_CHAIN_SEGMENTS).contains(&segments) {
+                v.push(
+                    "club.chain.segments",
+                    segments,
+                    format!("must be within [1, {MAX_CHAIN_SEGMENTS}]"),
+                );
             }
         }
         v.finish()?;

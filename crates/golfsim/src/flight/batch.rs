@@ -163,11 +163,15 @@ pub fn read_launches<R: Read>(reader: R) -> Result<(Vec<LaunchRow>, Vec<String>)
             .id
             .and_then(|i| record.get(i))
             .map(|s| s.to_string());
-        rows.push(LaunchRow {
-            line,
-            id,
-            launch: parse_row(&record, &columns),
-        });
+        let launch = if record.len() > header.len() {
+            Err(crate::impact::batch::extra_values(
+                record.len(),
+                header.len(),
+            ))
+        } else {
+            parse_row(&record, &columns)
+        };
+        rows.push(LaunchRow { line, id, launch });
     }
     Ok((rows, warnings))
 }
@@ -431,6 +435,17 @@ shot,ball_speed_mph,launch_angle_deg,backspin_rpm,sidespin_rpm,club_speed_mph
             let v: serde_json::Value = serde_json::from_str(line).unwrap();
             assert!(v.get("flight").is_some() != v.get("error").is_some());
         }
+    }
+
+    #[test]
+    fn a_row_with_more_values_than_columns_is_a_bad_row() {
+        let text = "ball_speed_mps,launch_angle_deg,backspin_rpm\n70,10,9,2500\n70,10,2500\n";
+        let (rows, _) = read_launches(text.as_bytes()).unwrap();
+        assert_eq!(
+            rows[0].launch.as_ref().unwrap_err(),
+            "4 values for the header's 3 columns (a misplaced or decimal comma?)"
+        );
+        assert!(rows[1].launch.is_ok());
     }
 
     #[test]

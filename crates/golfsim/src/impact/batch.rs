@@ -130,13 +130,20 @@ pub fn read_deliveries<R: Read>(
         };
         let line = record.position().map_or(0, |p| p.line() as usize);
         let id = id.and_then(|i| record.get(i)).map(str::to_string);
-        rows.push(DeliveryRow {
-            line,
-            id,
-            delivery: parse_row(&record, &columns),
-        });
+        let delivery = if record.len() > header.len() {
+            Err(extra_values(record.len(), header.len()))
+        } else {
+            parse_row(&record, &columns)
+        };
+        rows.push(DeliveryRow { line, id, delivery });
     }
     Ok((rows, warnings))
+}
+
+/// The problem of a row with more values than the header has columns (a misplaced comma, or
+/// a decimal comma): its values cannot be assigned to quantities.
+pub(crate) fn extra_values(values: usize, columns: usize) -> String {
+    format!("{values} values for the header's {columns} columns (a misplaced or decimal comma?)")
 }
 
 fn parse_row(
@@ -405,5 +412,20 @@ shot,club_speed_mph,attack_angle_deg,dynamic_loft_deg,impact_heel_toe_mm,swing_t
     fn a_header_without_club_speed_is_an_error() {
         let e = read_deliveries("attack_angle_deg\n2\n".as_bytes()).unwrap_err();
         assert!(e.to_string().contains("club_speed_mps"), "{e}");
+    }
+
+    #[test]
+    fn a_row_with_more_values_than_columns_is_a_bad_row_not_a_silent_shift() {
+        // "12,5" with a decimal comma: three values under two columns.
+        let text = "club_speed_mps,dynamic_loft_deg\n50,12,5\n50,12\n50\n";
+        let (rows, _) = read_deliveries(text.as_bytes()).unwrap();
+        assert_eq!(
+            rows[0].delivery.as_ref().unwrap_err(),
+            "3 values for the header's 2 columns (a misplaced or decimal comma?)"
+        );
+        assert_eq!(rows[1].delivery.as_ref().unwrap().dynamic_loft_deg, 12.0);
+        // A shorter row keeps the defaults of its missing cells.
+        let d = rows[2].delivery.as_ref().unwrap();
+        assert_eq!(d.dynamic_loft_deg, Delivery::default().dynamic_loft_deg);
     }
 }

@@ -108,11 +108,12 @@ impl FullClubParams {
     pub fn validate(&self, path: &str, v: &mut Validator) {
         self.ritz_coordinates
             .validate(&format!("{path}.ritz_coordinates"), v);
-        if self.chain_segments < 1 || self.chain_segments > 400 {
+        let max = crate::club::assembly::MAX_CHAIN_SEGMENTS;
+        if !(1..=max).contains(&self.chain_segments) {
             v.push(
                 format!("{path}.chain_segments"),
                 self.chain_segments,
-                "must be within [1, 400]",
+                format!("must be within [1, {max}]"),
             );
         }
         v.within(
