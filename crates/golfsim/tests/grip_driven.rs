@@ -581,3 +581,63 @@ fn extremes_and_peak_loads_do_not_depend_on_the_history_spacing_1e_9() {
         .fold(f64::MIN, f64::max);
     assert!(fine.lead.max >= largest_lead);
 }
+
+#[test]
+fn above_five_coordinates_a_direction_the_swing_models_take_legendre_shapes_which_agree_with_taylor(
+) {
+    use golfsim::shaft::ShapeBasis;
+    let model = |counts, basis| ShaftModel::Ritz { counts, basis };
+    let u0555 = RitzCounts::uniform(5);
+    let u0666 = RitzCounts::uniform(6);
+    assert_eq!(ShaftModel::ritz(u0555), model(u0555, ShapeBasis::Taylor));
+    let mixed = RitzCounts::new(0, 6, 1, 1);
+    assert_eq!(
+        ShaftModel::ritz(mixed),
+        model(mixed, ShapeBasis::ScaledLegendre)
+    );
+    // The same span, so the same club: the settled shape (Newton to round-off) to 1e-9 of
+    // the droop, and the example swing at the default tolerance within its halving
+    // criterion (0.01 km/h of club speed) and 1e-3 of the peaks. At rtol 1e-6 the Taylor
+    // u0666 stalled on the analytic swing after a million steps at 0.7 ms; the Legendre
+    // shapes took 3.4 s.
+    let (k, _) = example_file();
+    let clubs: Vec<GripDrivenClub> = [ShapeBasis::Taylor, ShapeBasis::ScaledLegendre]
+        .into_iter()
+        .map(|b| {
+            GripDrivenClub::new(&assembly(&ShaftParams::default(), model(u0666, b)), &k, G).unwrap()
+        })
+        .collect();
+    let settled: Vec<GripDrivenSample> = clubs
+        .iter()
+        .map(|c| {
+            let (state, _) = c.settle().unwrap();
+            c.sample(&state, &mut c.model().scratch()).unwrap()
+        })
+        .collect();
+    let (t, l) = (&settled[0], &settled[1]);
+    assert!(
+        (t.droop_m - l.droop_m).abs() <= 1e-9 * t.droop_m.abs(),
+        "settled droop {} vs {}",
+        t.droop_m,
+        l.droop_m
+    );
+    assert!((t.lead_m - l.lead_m).abs() <= 1e-9 * t.droop_m.abs());
+    let runs: Vec<GripDrivenRun> = clubs
+        .iter()
+        .map(|c| c.simulate(&GripDrivenOptions::default()).unwrap())
+        .collect();
+    let speed_kmh = 3.6 * (runs[0].delivery.club_speed_mps - runs[1].delivery.club_speed_mps);
+    assert!(
+        speed_kmh.abs() < 0.01,
+        "club speed differs by {speed_kmh} km/h"
+    );
+    let (diff, peak) = max_difference(&runs[0], &runs[1]);
+    for k in 0..3 {
+        assert!(
+            diff[k] <= 1e-3 * peak[k],
+            "component {k}: Taylor and Legendre differ by {:.3e} of a {:.3e} peak",
+            diff[k],
+            peak[k]
+        );
+    }
+}

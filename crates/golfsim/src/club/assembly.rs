@@ -83,11 +83,12 @@ pub enum ShaftModel {
 }
 
 impl ShaftModel {
-    /// The Ritz beam with Taylor shapes.
+    /// The Ritz beam with the spec's Taylor shapes, or Legendre shapes of the same span
+    /// above five coordinates in a direction ([`ShapeBasis::for_counts`]).
     pub fn ritz(counts: RitzCounts) -> Self {
         ShaftModel::Ritz {
             counts,
-            basis: ShapeBasis::Taylor,
+            basis: ShapeBasis::for_counts(counts),
         }
     }
     /// The chain with bending and torsion joints.

@@ -29,7 +29,7 @@ use crate::error::{ValidationError, Validator};
 pub use default_profile::{Laminate, PlyProperties, TaperedTube};
 pub use profile::{CompiledProfile, Interpolation, Profile, SplineProfile};
 pub use ratings::{frequency_cpm, torque_rating_deg, TipBody};
-pub use ritz::{BeamMount, RitzBeam};
+pub use ritz::{BeamMount, RitzBeam, ShapeBasis};
 
 /// The largest number of Ritz coordinates per direction. Beyond about a dozen the monomial
 /// (Taylor) basis becomes too ill-conditioned in f64 (its Gram matrix is Hilbert-like).

@@ -83,6 +83,34 @@ pub enum ShapeBasis {
     ScaledLegendre,
 }
 
+impl ShapeBasis {
+    /// The most coordinates in one direction that the Taylor basis is used for by
+    /// [`ShapeBasis::for_counts`]: beyond, its Gram matrices (condition about `40^n`) cost
+    /// steps and then fail with the head on the tip (the example grip-driven swing: 3.6 s at
+    /// u0666 against 0.58 s with Legendre shapes, a million steps without finishing at u0900,
+    /// a singular mass matrix at u0990; docs/shaft.md).
+    pub const TAYLOR_MAX_PER_DIRECTION: usize = 5;
+
+    /// The spec's Taylor monomials while every count is at most
+    /// [`Self::TAYLOR_MAX_PER_DIRECTION`], the scaled Legendre shapes of the same span above.
+    pub fn for_counts(counts: RitzCounts) -> Self {
+        let most = [
+            counts.axial,
+            counts.bending_v,
+            counts.bending_w,
+            counts.torsion,
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+        if most <= Self::TAYLOR_MAX_PER_DIRECTION {
+            ShapeBasis::Taylor
+        } else {
+            ShapeBasis::ScaledLegendre
+        }
+    }
+}
+
 /// Legendre polynomials and their first two derivatives at `t`, orders `0..n`.
 #[inline]
 fn legendre_table(n: usize, t: f64, out: &mut [[f64; 3]; MAX_COORDINATES_PER_DIRECTION]) {
