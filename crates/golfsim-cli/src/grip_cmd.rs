@@ -47,15 +47,10 @@ pub struct GripArgs {
     #[arg(long, value_name = "FILE.csv")]
     grip_kinematics: PathBuf,
     /// Take the delivery at this time (s) instead of the head CG's lowest point.
-    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    #[arg(long, value_name = "SECONDS")]
     at: Option<f64>,
     /// Largest time step between rows of the file (s); a larger one is a gap (an error).
-    #[arg(
-        long,
-        value_name = "SECONDS",
-        default_value_t = 0.01,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.01)]
     max_time_step: f64,
     /// The grip point's distance below the butt (m unless a unit is given: 50mm).
     #[arg(

@@ -108,7 +108,7 @@ pub struct ImpactArgs {
     grip: Option<GripArg>,
     /// With --club full-club and a loaded grip: the pull along the shaft axis (N). Default:
     /// estimated from the delivery (docs/impact.md).
-    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    #[arg(long, value_name = "N")]
     grip_force: Option<f64>,
     /// With --club full-club: write the hosel reaction force and torque histories (CSV).
     #[arg(long, value_name = "FILE.csv")]

@@ -99,7 +99,7 @@ impl Validator {
         if value.is_finite() {
             true
         } else {
-            self.push(path, shown(value), "must be a finite number");
+            self.push(path, value, "must be a finite number");
             false
         }
     }
@@ -107,36 +107,28 @@ impl Validator {
     /// `value` must be finite and > `bound`.
     pub fn greater(&mut self, path: &str, value: f64, bound: f64) {
         if self.finite(path, value) && value <= bound {
-            self.push(path, shown(value), format!("must be > {bound}"));
+            self.push(path, value, format!("must be > {bound}"));
         }
     }
 
     /// `value` must be finite and >= `bound`.
     pub fn at_least(&mut self, path: &str, value: f64, bound: f64) {
         if self.finite(path, value) && value < bound {
-            self.push(path, shown(value), format!("must be >= {bound}"));
+            self.push(path, value, format!("must be >= {bound}"));
         }
     }
 
     /// `value` must be finite and within `[low, high]`.
     pub fn within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if self.finite(path, value) && !(low..=high).contains(&value) {
-            self.push(
-                path,
-                shown(value),
-                format!("must be within [{low}, {high}]"),
-            );
+            self.push(path, value, format!("must be within [{low}, {high}]"));
         }
     }
 
     /// `value` must be finite and within the open interval `(low, high)`.
     pub fn strictly_within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if self.finite(path, value) && !(value > low && value < high) {
-            self.push(
-                path,
-                shown(value),
-                format!("must be within ({low}, {high})"),
-            );
+            self.push(path, value, format!("must be within ({low}, {high})"));
         }
     }
 

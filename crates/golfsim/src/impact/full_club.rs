@@ -126,7 +126,7 @@ impl FullClubParams {
         if v.finite(&format!("{path}.grip_force_n"), f) && f > MAX_GRIP_FORCE_N {
             v.push(
                 format!("{path}.grip_force_n"),
-                crate::error::shown(f),
+                f,
                 format!(
                     "must be at most {MAX_GRIP_FORCE_N} N (negative: estimated from the \
                      delivery, 386.5 N at 50.5 m/s and about 740 N at 70 m/s)"

@@ -724,7 +724,8 @@ impl GripDrivenClub {
                 ),
             ));
         }
-        // The impact solver's ranges (`impact.solver`): looser than 1e-2 is no solution.
+        // rtol in the impact solver's range (`impact.solver.rtol`), atol below 1e-2: looser
+        // tolerances give no solution worth the name.
         if !(options.rtol > 1e-14 && options.rtol < 1e-2) {
             let rule = "must be within (1e-14, 1e-2)".into();
             return Err(invalid("rtol", options.rtol.to_string(), rule));

@@ -27,7 +27,10 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
+use nalgebra::{Matrix3, Vector3};
+
 use crate::error::{ValidationError, Violation};
+use crate::multibody::spatial::axis_angle;
 use crate::multibody::{MultibodyError, PoseSpline, PoseSplineDescription, PoseTrajectory};
 use crate::units::M_PER_IN;
 
@@ -78,12 +81,12 @@ impl Default for KinematicsRules {
     }
 }
 
-/// `R_WG = R_Y(a) R_X(b) R_Z(c)` of Y-X-Z Euler angles `[a, b, c]`.
-fn rotation_yxz(e: &[f64; 3]) -> nalgebra::Rotation3<f64> {
-    use nalgebra::{Rotation3, Vector3};
-    Rotation3::from_axis_angle(&Vector3::y_axis(), e[0])
-        * Rotation3::from_axis_angle(&Vector3::x_axis(), e[1])
-        * Rotation3::from_axis_angle(&Vector3::z_axis(), e[2])
+/// `R_WG = R_Y(a) R_X(b) R_Z(c)` of Y-X-Z Euler angles `[a, b, c]`, with the elementary
+/// rotations of the pose spline that will follow the motion ([`axis_angle`]).
+fn rotation_yxz(e: &[f64; 3]) -> Matrix3<f64> {
+    axis_angle(&Vector3::y(), e[0])
+        * axis_angle(&Vector3::x(), e[1])
+        * axis_angle(&Vector3::z(), e[2])
 }
 
 /// Why a grip-kinematics file could not be read.
@@ -295,7 +298,8 @@ impl GripKinematics {
                         ));
                     }
                     let e = [row[4], row[5], row[6]];
-                    let turn = (rotation_yxz(prev).transpose() * rotation_yxz(&e)).angle();
+                    let relative = rotation_yxz(prev).transpose() * rotation_yxz(&e);
+                    let turn = ((relative.trace() - 1.0) / 2.0).clamp(-1.0, 1.0).acos();
                     if turn / dt > rules.max_rotation_rate_radps {
                         violations.push(Violation::new(
                             format!("{file} line {line}, columns rot_y, rot_x, rot_z"),

@@ -146,6 +146,14 @@ impl RitzCounts {
         self.axial + self.bending_v + self.bending_w + self.torsion
     }
 
+    /// The largest count of the four directions.
+    pub fn largest(&self) -> usize {
+        self.axial
+            .max(self.bending_v)
+            .max(self.bending_w)
+            .max(self.torsion)
+    }
+
     /// Parses `"u0111"` (exactly four digits after `u`) or, for counts above 9, four
     /// comma-separated counts `"[0, 12, 12, 12]"` (the brackets optional).
     pub fn parse(text: &str) -> Result<Self, String> {

@@ -94,16 +94,7 @@ impl ShapeBasis {
     /// The spec's Taylor monomials while every count is at most
     /// [`Self::TAYLOR_MAX_PER_DIRECTION`], the scaled Legendre shapes of the same span above.
     pub fn for_counts(counts: RitzCounts) -> Self {
-        let most = [
-            counts.axial,
-            counts.bending_v,
-            counts.bending_w,
-            counts.torsion,
-        ]
-        .into_iter()
-        .max()
-        .unwrap_or(0);
-        if most <= Self::TAYLOR_MAX_PER_DIRECTION {
+        if counts.largest() <= Self::TAYLOR_MAX_PER_DIRECTION {
             ShapeBasis::Taylor
         } else {
             ShapeBasis::ScaledLegendre
@@ -306,7 +297,7 @@ impl RitzBeam {
 
         let x0 = mount.clamp_from_butt_m;
         let nb = counts.bending_v.max(counts.bending_w);
-        let nmax = nb.max(counts.axial).max(counts.torsion).max(1);
+        let nmax = counts.largest().max(1);
         let degree = shaft.piece_degree() + 2 * nmax + 4;
         let n_gauss = degree.div_ceil(2) + 1;
         let (gx, gw) = quadrature::gauss_legendre(n_gauss);
