@@ -153,10 +153,14 @@ fn bad_deliveries_fail_naming_the_option_the_value_and_the_rule() {
         err.contains("club.head.inertia_*_kg_m2") && err.contains("triangle inequality"),
         "{err}"
     );
-    // A tee higher than the rules allow (4 in), and a grip no club has.
+    // A tee higher than the rules allow (4 in), a grip no club has, a shaft damped 14 times
+    // critical on its first mode and a cover that only slows the solve (each failed in the
+    // solver or the ratings before it was caught here).
     std::fs::write(
         &file,
-        "[impact.ball_position]\ntee_height_mm = 120\n[club.shaft.grip]\nmass_kg = 1e30\n",
+        "[impact.ball_position]\ntee_height_mm = 120\n\
+         [impact.contact]\ncover_stiffness_nm_per_rad = 1e30\ncover_damping_nms_per_rad = 1e12\n\
+         [club.shaft]\ndamping_beta_s = 1e30\n[club.shaft.grip]\nmass_kg = 1e30\n",
     )
     .unwrap();
     let out = golfsim(&["impact", "--scenario", file.to_str().unwrap()]);
@@ -170,6 +174,13 @@ fn bad_deliveries_fail_naming_the_option_the_value_and_the_rule() {
         err.contains("club.shaft.grip.mass_kg = 1e30: must be within [0, 1]"),
         "{err}"
     );
+    for expect in [
+        "impact.contact.cover_stiffness_nm_per_rad = 1e30: must be > 0 and at most 1e6 N m/rad",
+        "impact.contact.cover_damping_nms_per_rad = 1000000000000: must be within [0, 10] N m s/rad",
+        "club.shaft.damping_beta_s = 1e30: must be within [0, 1] s",
+    ] {
+        assert!(err.contains(expect), "{expect}: {err}");
+    }
     assert!(out.stdout.is_empty());
 }
 

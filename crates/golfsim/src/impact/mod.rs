@@ -40,6 +40,17 @@ pub use freebody::{
     FreeBodyImpact, ImpactError, ImpactOutcome, ImpactParams, ImpactRecording, ImpactSolverParams,
 };
 
+/// The largest cover-core rotational stiffness `k_b` accepted [N m/rad]: at 1e6 (5.6e4 times
+/// the identified 17.96) the cover already turns with the core (the default strike's backspin
+/// is 2752 rpm from 1e6 to 1e12), and above it only the solve slows (1.2 s an impact at 1e12)
+/// until it fails (1e30: the step size falls to rounding at the first step).
+pub const MAX_COVER_STIFFNESS_NM_PER_RAD: f64 = 1e6;
+
+/// The largest cover-core rotational damping `c_b` accepted [N m s/rad]: at 10 (about 5,000
+/// times the identified 2.03e-3) the cover turns with the core (the same 2752 rpm as the
+/// stiffest spring); above it the solve slows (0.8 s an impact at 1e3) until it fails (1e12).
+pub const MAX_COVER_DAMPING_NMS_PER_RAD: f64 = 10.0;
+
 /// The seven parameters of the contact model, as the user describes them. Defaults are the
 /// values identified by the reference work against launch-monitor data for strikes within
 /// 12 mm of CF with a spherical face (04-impact.md); `mu` and `v_tr` were fixed, the rest
@@ -56,11 +67,11 @@ pub struct ContactParams {
     pub friction_coefficient: f64,
     /// Friction transition velocity `v_tr` [m/s]. Default 1.0 (04-impact.md, fixed).
     pub transition_velocity_mps: f64,
-    /// Cover-core rotational stiffness `k_b` [N m/rad]. Default 17.96 (04-impact.md,
-    /// identified).
+    /// Cover-core rotational stiffness `k_b` [N m/rad], at most
+    /// [`MAX_COVER_STIFFNESS_NM_PER_RAD`]. Default 17.96 (04-impact.md, identified).
     pub cover_stiffness_nm_per_rad: f64,
-    /// Cover-core rotational damping `c_b` [N m s/rad]. Default 2.030e-3 (04-impact.md,
-    /// identified).
+    /// Cover-core rotational damping `c_b` [N m s/rad], at most
+    /// [`MAX_COVER_DAMPING_NMS_PER_RAD`]. Default 2.030e-3 (04-impact.md, identified).
     pub cover_damping_nms_per_rad: f64,
     /// Cover thickness `t_c` [mm]. Default 2.016 (04-impact.md, identified).
     pub cover_thickness_mm: f64,
@@ -109,16 +120,35 @@ impl ContactParams {
             self.transition_velocity_mps,
             0.0,
         );
-        v.greater(
-            &p("cover_stiffness_nm_per_rad"),
-            self.cover_stiffness_nm_per_rad,
-            0.0,
-        );
-        v.at_least(
-            &p("cover_damping_nms_per_rad"),
-            self.cover_damping_nms_per_rad,
-            0.0,
-        );
+        let k_b = self.cover_stiffness_nm_per_rad;
+        if v.finite(&p("cover_stiffness_nm_per_rad"), k_b)
+            && !(k_b > 0.0 && k_b <= MAX_COVER_STIFFNESS_NM_PER_RAD)
+        {
+            v.push(
+                p("cover_stiffness_nm_per_rad"),
+                k_b,
+                format!(
+                    "must be > 0 and at most {MAX_COVER_STIFFNESS_NM_PER_RAD:e} N m/rad (the \
+                     identified value is 17.96; from 1e6 on the cover turns with the core and \
+                     the launch no longer changes, a stiffer spring only slows the solve until \
+                     it fails)"
+                ),
+            );
+        }
+        let c_b = self.cover_damping_nms_per_rad;
+        if v.finite(&p("cover_damping_nms_per_rad"), c_b)
+            && !(0.0..=MAX_COVER_DAMPING_NMS_PER_RAD).contains(&c_b)
+        {
+            v.push(
+                p("cover_damping_nms_per_rad"),
+                c_b,
+                format!(
+                    "must be within [0, {MAX_COVER_DAMPING_NMS_PER_RAD}] N m s/rad (the \
+                     identified value is 2.03e-3; from 10 on the cover turns with the core, a \
+                     larger damping only slows the solve until it fails)"
+                ),
+            );
+        }
         v.strictly_within(&p("cover_thickness_mm"), self.cover_thickness_mm, 0.0, 10.0);
     }
 }

@@ -35,6 +35,12 @@ pub use ritz::{BeamMount, RitzBeam, ShapeBasis};
 /// (Taylor) basis becomes too ill-conditioned in f64 (its Gram matrix is Hilbert-like).
 pub const MAX_COORDINATES_PER_DIRECTION: usize = 12;
 
+/// The largest stiffness-proportional damping coefficient accepted [s]: 1 s (167 times the
+/// identified 0.006 s) puts the default shaft's first mode at about 14 times critical damping
+/// (`beta omega / 2`), far beyond any real shaft; the impact's solve fails near 1e30 (its
+/// step size falls to rounding at the first step).
+pub const MAX_DAMPING_BETA_S: f64 = 1.0;
+
 /// A flexible shaft as the user describes it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -63,7 +69,8 @@ pub struct ShaftParams {
     /// (03-club.md).
     pub bending_stiffness_scale: f64,
     /// Stiffness-proportional damping coefficient: damping matrix `beta * K` [s], for
-    /// bending, torsion and axial alike. Default 0.006 (03-club.md, identified with u0111).
+    /// bending, torsion and axial alike, within [0, [`MAX_DAMPING_BETA_S`]]. Default 0.006
+    /// (03-club.md, identified with u0111).
     pub damping_beta_s: f64,
     /// The grip's mass, spread uniformly over the top of the shaft (no stiffness).
     pub grip: GripParams,
@@ -280,7 +287,18 @@ impl ShaftParams {
             0.01,
             100.0,
         );
-        v.at_least(&p("damping_beta_s"), self.damping_beta_s, 0.0);
+        let beta = self.damping_beta_s;
+        if v.finite(&p("damping_beta_s"), beta) && !(0.0..=MAX_DAMPING_BETA_S).contains(&beta) {
+            v.push(
+                p("damping_beta_s"),
+                beta,
+                format!(
+                    "must be within [0, {MAX_DAMPING_BETA_S}] s (the identified value is \
+                     0.006 s, about 8 % of critical on the first mode; 1 s makes it about 14 \
+                     times critical)"
+                ),
+            );
+        }
         v.within(&p("grip.mass_kg"), self.grip.mass_kg, 0.0, 1.0);
         v.within(
             &p("grip.radius_of_gyration_m"),
