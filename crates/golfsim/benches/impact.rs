@@ -1,6 +1,7 @@
 //! Free-body impact benchmarks: one converged impact at the defaults (the exponential method
-//! `exp_rk4`, rtol 5e-5, atol 1e-6; target at most 200 us median), the same with
-//! Dormand-Prince at its converged tolerance (rtol 1e-6, atol 1e-8, the previous default) and
+//! `exp_rk4`, rtol 7e-5, atol 3e-5 since 2026-12-25; target at most 200 us median), the same
+//! at the former default tolerances (rtol 5e-5, atol 1e-6), with Dormand-Prince at its
+//! converged tolerance (rtol 1e-6, atol 1e-8, the default before the exponential method) and
 //! with the Rosenbrock-W method, the cost of one multibody evaluation of the impact model in
 //! contact (where the time goes), and batch throughput on all cores.
 
@@ -28,9 +29,23 @@ fn one_impact(c: &mut Criterion) {
     let d = Delivery::default();
     let mut group = c.benchmark_group("impact");
     group.sample_size(20);
-    group.bench_function("one_free_body_impact_default_exp_rk4_rtol_5e-5", |b| {
+    group.bench_function("one_free_body_impact_default_exp_rk4", |b| {
         b.iter(|| {
             m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
+                .unwrap()
+                .launch
+        })
+    });
+    // The former default tolerances of the same method (until 2026-12-25).
+    let former = m.with_solver(ImpactSolverParams {
+        rtol: 5e-5,
+        atol: 1e-6,
+        ..ImpactSolverParams::default()
+    });
+    group.bench_function("one_free_body_impact_exp_rk4_rtol_5e-5_atol_1e-6", |b| {
+        b.iter(|| {
+            former
+                .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
                 .unwrap()
                 .launch
         })

@@ -207,6 +207,86 @@ fn adaptive_solve_of_a_stiff_problem_meets_the_tolerance_and_locates_the_event_t
     }
 }
 
+/// A contact's end in miniature: `x' = -1` from 1 (the gap closing, `x` the depth), `q' =
+/// max(x, 0)^2` from 0 (an impulse of a force that fades out), the event `x = 0` at `t = 1`,
+/// where `q = 1/3`. Before it `q` is a cubic in `t`, which the method and the cubic Hermite
+/// interpolant both reproduce exactly; the right-hand side has a kink at the event, so a step
+/// across it is only as good as the kink lets it be.
+struct FadingContact {
+    terminal: bool,
+}
+
+impl OdeSystem for FadingContact {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+        dydt[0] = -1.0;
+        dydt[1] = y[0].max(0.0).powi(2);
+    }
+    fn event_count(&self) -> usize {
+        1
+    }
+    fn events(&mut self, _t: f64, y: &[f64], g: &mut [f64]) {
+        g[0] = y[0];
+    }
+    fn event_direction(&self, _index: usize) -> EventDirection {
+        EventDirection::Falling
+    }
+    fn event_terminal(&self, _index: usize) -> bool {
+        self.terminal
+    }
+}
+
+#[test]
+fn a_terminal_event_inside_a_step_ends_on_a_redone_step_100x_closer_than_the_interpolant() {
+    // Non-terminal, the event's state comes from the interpolant of the step that crosses
+    // the kink; terminal, that step is redone to end just past the event (1e-3 of its
+    // length), so the solve ends on a step's end before the kink has any effect.
+    for max_step_s in [0.3, 0.7, 1.3] {
+        let options = SolverOptions {
+            rtol: 1e-6,
+            atol: 1e-9,
+            method: Method::ExpRk4,
+            max_step_s,
+            ..Default::default()
+        };
+        let through = integrate(
+            &mut FadingContact { terminal: false },
+            0.0,
+            &[1.0, 0.0],
+            3.0,
+            &options,
+        )
+        .unwrap();
+        let hit = &through.events[0];
+        let stopped = integrate(
+            &mut FadingContact { terminal: true },
+            0.0,
+            &[1.0, 0.0],
+            3.0,
+            &options,
+        )
+        .unwrap();
+        assert_eq!(stopped.stop, StopReason::Event { index: 0 });
+        let (interpolated, at_step_end) = (
+            (hit.y[1] - 1.0 / 3.0).abs(),
+            (stopped.y[1] - 1.0 / 3.0).abs(),
+        );
+        eprintln!(
+            "max step {max_step_s}: event at {} / {}, q off by {interpolated:.2e} interpolated, \
+             {at_step_end:.2e} at the redone step's end ({:?})",
+            hit.t, stopped.t, stopped.stats
+        );
+        assert!((stopped.t - 1.0).abs() < 1e-12, "event at {}", stopped.t);
+        // The overshoot's own part is of order (1e-3 h)^3: 6e-11 with the longest steps.
+        assert!(
+            at_step_end * 100.0 < interpolated,
+            "max step {max_step_s}: {at_step_end:e} at the step's end, {interpolated:e} interpolated"
+        );
+    }
+}
+
 /// `y' = A (y - g(t)) + g'(t)` with `g_i(t) = cos(t + i / 2)` and `A = V diag(lambda) V^T` a
 /// symmetric stiff matrix of `m` components (rates from -1e3 to -1e7, `V` a fixed rotation),
 /// the time as the last state: from `y(0) = g(0)` the solution is `g(t)` whatever `A`. The

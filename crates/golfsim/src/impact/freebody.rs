@@ -50,13 +50,16 @@ use crate::ode::{self, Method, SolverStats};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ImpactSolverParams {
-    /// Relative tolerance. Default 5e-5 (with the default `exp_rk4`): halving both
-    /// tolerances moves ball speed by at most 9.8e-4 km/h and spin by at most 0.024 rpm on
-    /// the convergence test's four deliveries, and by at most 2.5e-3 km/h and 0.098 rpm on
-    /// 30 spread over the usable range (the criterion of 04-impact.md is 0.01 km/h and 1 rpm;
-    /// tests/impact_freebody.rs, tests/impact_exprk.rs, docs/impact.md).
+    /// Relative tolerance. Default 7e-5 (with the default `exp_rk4`; 5e-5 until the step
+    /// across the end of contact was redone, 2026-12-25): on 60 deliveries spread over the
+    /// usable range the launch is within 3.2e-4 km/h and 0.17 rpm of Dormand-Prince at rtol
+    /// 1e-11 (free head; rigid club 4.9e-4 km/h, 0.29 rpm), and halving both tolerances moves
+    /// it by at most 1.9e-4 km/h and 0.10 rpm (the criterion of 04-impact.md is 0.01 km/h and
+    /// 1 rpm; tests/impact_freebody.rs, tests/impact_exprk.rs, docs/impact.md, "The terminal
+    /// step redone").
     pub rtol: f64,
-    /// Absolute tolerance (state units: m, rad, m/s, rad/s, J, N s). Default 1e-6.
+    /// Absolute tolerance (state units: m, rad, m/s, rad/s, J, N s). Default 3e-5 (1e-6
+    /// until 2026-12-25).
     pub atol: f64,
     /// The longest contact accepted [s]; a contact that lasts longer is an error. Default
     /// 0.003 (six times the literature's longest, 04-impact.md).
@@ -97,8 +100,8 @@ pub struct ImpactSolverParams {
 impl Default for ImpactSolverParams {
     fn default() -> Self {
         Self {
-            rtol: 5e-5,
-            atol: 1e-6,
+            rtol: 7e-5,
+            atol: 3e-5,
             max_contact_time_s: 0.003,
             projection: false,
             method: Method::ExpRk4,

@@ -62,14 +62,16 @@
 //!
 //! Six evaluations per step (stages 2 to 6 and `f(y_n+1)`, the next step's `f_n`), as many as
 //! Dormand-Prince. Dense output: the cubic Hermite interpolant on `(y, f)` at both ends of
-//! the step.
+//! the step. A step across which a terminal event fires is redone to end just past the event
+//! (`super::accept_with_end_slope`), so the solve ends on a step's end, not inside the
+//! interpolant, whose error is an order lower.
 
 use nalgebra::{SMatrix, SVector};
 
 use super::rosenbrock::fill_hermite;
 use super::{
-    accept_with_end_slope, all_finite, error_norm, guard_step, start, LowRankW, OdeSystem,
-    Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
+    accept_with_end_slope, all_finite, error_norm, guard_step, start, AfterStep, LowRankW,
+    OdeSystem, Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
 /// The rank bounds the stepper is compiled for, written once: [`RANK_BOUNDS`] and the
@@ -659,6 +661,8 @@ fn integrate_at<S: OdeSystem + ?Sized, const R: usize>(
     };
     let mut attempts = 0usize;
     let mut prepared = false;
+    // Whether this attempt redoes a step that crossed a terminal event.
+    let mut redone = false;
 
     loop {
         let last_step = guard_step(&mut attempts, t, &mut c.h, t_end, span, options, &w.y)?;
@@ -672,13 +676,21 @@ fn integrate_at<S: OdeSystem + ?Sized, const R: usize>(
         if !c.judge(error, &mut stats, t, span, &w.y)? {
             continue;
         }
-        let accepted = accept_with_end_slope(
-            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step,
+        let after = accept_with_end_slope(
+            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step, !redone,
         )?;
-        match accepted {
-            Ok(solution) => return Ok(solution),
-            Err(t_new) => t = t_new,
+        match after {
+            AfterStep::Done(solution) => return Ok(solution),
+            AfterStep::Advanced(t_new) => t = t_new,
+            AfterStep::RedoTo(h_redo) => {
+                // The same start (and linearisation), a shorter step ending just past the
+                // terminal event; redone once.
+                c.h = h_redo;
+                redone = true;
+                continue;
+            }
         }
+        redone = false;
         prepared = false;
         c.accepted(error, options.max_step_s);
     }

@@ -592,6 +592,37 @@ impl Trace {
         }
     }
 
+    /// The earliest terminal event whose function changes sign over `step` (from `(t, w.y)`
+    /// to `(t_new, w.y_new)`, `w.k[fsal]` its end slope), located on the step's interpolant
+    /// as [`Trace::accept`] would; `None` if there is none. Nothing is recorded.
+    fn terminal_event_inside<S: OdeSystem + ?Sized>(
+        &self,
+        system: &mut S,
+        w: &mut Work,
+        step: Accepted,
+    ) -> Option<f64> {
+        let n_events = w.g_old.len();
+        if n_events == 0 {
+            return None;
+        }
+        system.events(step.t_new, &w.y_new, &mut w.g_new);
+        let crossing = |i: usize, w: &Work, system: &S| {
+            system.event_terminal(i) && crosses(system.event_direction(i), w.g_old[i], w.g_new[i])
+        };
+        if !(0..n_events).any(|i| crossing(i, w, system)) {
+            return None;
+        }
+        (self.fill_dense)(w, step.h);
+        let mut earliest: Option<f64> = None;
+        for i in 0..n_events {
+            if crossing(i, w, system) {
+                let te = locate_event(system, i, step.t, step.h, w);
+                earliest = Some(earliest.map_or(te, |e| e.min(te)));
+            }
+        }
+        earliest
+    }
+
     /// The bookkeeping of the accepted `step` from `(t, w.y)` to `(t_new, w.y_new)`: events
     /// are detected at `t_new` and located on the interpolant (built only when an event
     /// crossed or dense output is recorded), the step is recorded, the state advanced,
@@ -966,9 +997,34 @@ impl StepControl {
     }
 }
 
+/// What an accepted step of [`accept_with_end_slope`] led to.
+enum AfterStep {
+    /// The solve ends here.
+    Done(Solution),
+    /// The state is at this new time.
+    Advanced(f64),
+    /// A terminal event lies inside the step: redo it with this step size, which ends just
+    /// past the event (the step was not taken).
+    RedoTo(f64),
+}
+
+/// Where a redone step ends past the terminal event located inside the first attempt, as a
+/// fraction of the distance to the event ([`accept_with_end_slope`]): the event then lies at
+/// `1 / 1.001` of the redone step, where the cubic Hermite interpolant's error (the factor
+/// `theta^2 (1 - theta)^2` of its remainder) is 1.6e-5 of its mid-step value.
+const EVENT_REDO_OVERSHOOT: f64 = 1e-3;
+
 /// An accepted step of the steppers whose end slope is evaluated after acceptance
 /// (Rosenbrock-W, exponential): `f(t_new, y_new)` into `k[6]`, then [`Trace::accept`].
-/// Returns the solution if the solve ends here, else the new time (with `k[0]` finite).
+///
+/// With `redo_terminal` a step across which a terminal event's function changes sign is not
+/// taken when the event lies well inside it: the step is redone to end just past the event
+/// ([`AfterStep::RedoTo`], [`EVENT_REDO_OVERSHOOT`]), so that the final state is interpolated
+/// at the end of a step, where the cubic Hermite dense output is accurate, not in its middle,
+/// where its error is of the method's order minus one (on the free-body impact that error
+/// dominated the launch's ball speed: 3.0e-3 km/h against 7.7e-5 with shortened last steps,
+/// docs/impact.md). Returns the solution if the solve ends here, else the new time (with
+/// `k[0]` finite) or the step to redo.
 #[allow(clippy::too_many_arguments)]
 fn accept_with_end_slope<S: OdeSystem + ?Sized>(
     system: &mut S,
@@ -979,13 +1035,24 @@ fn accept_with_end_slope<S: OdeSystem + ?Sized>(
     h: f64,
     t_end: f64,
     last: bool,
-) -> Result<Result<Solution, f64>, SolverError> {
+    redo_terminal: bool,
+) -> Result<AfterStep, SolverError> {
     let t_new = if last { t_end } else { t + h };
     system.rhs(t_new, &w.y_new, &mut w.k[6]);
     stats.rhs_evaluations += 1;
     let step = Accepted { t, h, t_new, last };
+    if redo_terminal {
+        if let Some(te) = trace.terminal_event_inside(system, w, step) {
+            let redo = (te - t) * (1.0 + EVENT_REDO_OVERSHOOT);
+            if redo < (1.0 - EVENT_REDO_OVERSHOOT) * h && redo > 0.0 {
+                stats.accepted_steps -= 1;
+                stats.rejected_steps += 1;
+                return Ok(AfterStep::RedoTo(redo));
+            }
+        }
+    }
     if let Some(solution) = trace.accept(system, w, step, stats) {
-        return Ok(Ok(solution));
+        return Ok(AfterStep::Done(solution));
     }
     if !all_finite(&w.k[0]) {
         return Err(SolverError::NonFinite {
@@ -993,7 +1060,7 @@ fn accept_with_end_slope<S: OdeSystem + ?Sized>(
             y: w.y.clone(),
         });
     }
-    Ok(Err(t_new))
+    Ok(AfterStep::Advanced(t_new))
 }
 
 /// The checks before every step attempt, shared by the steppers: counts the attempt, fails

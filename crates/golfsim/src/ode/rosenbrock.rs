@@ -25,8 +25,8 @@
 use nalgebra::DMatrix;
 
 use super::{
-    accept_with_end_slope, all_finite, guard_step, lu, scaled, start, OdeSystem, Solution,
-    SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
+    accept_with_end_slope, all_finite, guard_step, lu, scaled, start, AfterStep, OdeSystem,
+    Solution, SolverError, SolverOptions, SolverStats, Start, StepControl, Work,
 };
 
 /// Number of stages.
@@ -414,12 +414,13 @@ pub(super) fn integrate<S: OdeSystem + ?Sized>(
         }
         // Accepted: f at the new point (the next step's first stage, and the Hermite
         // interpolant's end slope).
-        let accepted = accept_with_end_slope(
-            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step,
+        let after = accept_with_end_slope(
+            system, &mut trace, &mut w, &mut stats, t, h, t_end, last_step, false,
         )?;
-        match accepted {
-            Ok(solution) => return Ok(solution),
-            Err(t_new) => t = t_new,
+        match after {
+            AfterStep::Done(solution) => return Ok(solution),
+            AfterStep::Advanced(t_new) => t = t_new,
+            AfterStep::RedoTo(_) => unreachable!("terminal steps are not redone here"),
         }
         lin.jac_current = false;
         lin.jac_age += 1;
