@@ -1022,9 +1022,11 @@ const EVENT_REDO_OVERSHOOT: f64 = 1e-3;
 /// ([`AfterStep::RedoTo`], [`EVENT_REDO_OVERSHOOT`]), so that the final state is interpolated
 /// at the end of a step, where the cubic Hermite dense output is accurate, not in its middle,
 /// where its error is of the method's order minus one (on the free-body impact that error
-/// dominated the launch's ball speed: 3.0e-3 km/h against 7.7e-5 with shortened last steps,
-/// docs/impact.md). Returns the solution if the solve ends here, else the new time (with
-/// `k[0]` finite) or the step to redo.
+/// dominated the launch's ball speed: the largest over 60 spread deliveries 3.0e-3 km/h
+/// interpolated, 7.6e-5 with the step redone; docs/impact.md). The exponential method asks
+/// for it; the Rosenbrock-W method, a default nowhere, does not (its `W` depends on the step
+/// size, so a redo would also refactor it). Returns the solution if the solve ends here, else
+/// the new time (with `k[0]` finite) or the step to redo.
 #[allow(clippy::too_many_arguments)]
 fn accept_with_end_slope<S: OdeSystem + ?Sized>(
     system: &mut S,
