@@ -90,8 +90,8 @@ pub struct ImpactSolverParams {
     /// tests/ode_impact_implicit.rs). Models without flexible bodies use `method`.
     pub flexible_method: Method,
     /// Relative tolerance with flexible bodies. Default 5e-5 (the rigid models' `rtol` until
-    /// 2026-12-25; kept when theirs went to 7e-5: the flexible club's 1 ms target is far off
-    /// either way, docs/impact.md; `ros34pw2` was run at 1e-5). At u0666 on 20 spread
+    /// 2026-12-25, not re-studied when theirs went to 7e-5; `ros34pw2` was run at 1e-5).
+    /// At u0666 on 20 spread
     /// deliveries the launch is within 2.1e-5 km/h and 0.028 rpm of Dormand-Prince at rtol
     /// 1e-9, and halving both tolerances moves it by at most 1.6e-5 km/h and 0.017 rpm.
     pub flexible_rtol: f64,
