@@ -2,8 +2,9 @@
 //! default delivery, loaded grip, with the default Ritz shaft of the full-club impact (u0666,
 //! Legendre), the swing's u0333, the reference u0111 and a rigid shaft (the engine's cost
 //! without elastic coordinates). Every shaft at its default integration (the exponential
-//! method `exp_rk4`: rigid rtol 7e-5, atol 3e-5, flexible 5e-5 and 1e-6; with a flexible shaft its linear part holds the
-//! shaft's stiff elastic modes besides the contact), the flexible ones also with the
+//! method `exp_rk4`, rtol 7e-5, atol 3e-5 since 2026-12-25, 5e-5 and 1e-6 before; with a
+//! flexible shaft its linear part holds the shaft's stiff elastic modes besides the
+//! contact), the flexible ones also with the
 //! Rosenbrock-W ROS34PW2 (the shaft's elastic damping in `W`, rtol = atol = 1e-5: their
 //! default from 2026-12-15 to 2026-12-25) and, for comparison, with Dormand-Prince and SDIRK4
 //! at Dormand-Prince's converged tolerance (rtol 1e-6, atol 1e-8; Dormand-Prince was the

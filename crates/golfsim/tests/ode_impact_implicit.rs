@@ -243,13 +243,15 @@ fn ros34pw2_rigid_full_club_launch_matches_the_dormand_prince_reference() {
 /// The flexible full club's integrations against Dormand-Prince at rtol 1e-8
 /// (stability-limited, hence far more accurate than asked): the default
 /// (`impact.solver.flexible_*`: `exp_rk4` with the contact and the shaft's stiff elastic modes
-/// in its linear part, rtol 5e-5, atol 1e-6) and the former default (ROS34PW2 with the
+/// in its linear part, rtol 7e-5, atol 3e-5; 5e-5 and 1e-6 until 2026-12-25) and the former
+/// default (ROS34PW2 with the
 /// shaft's elastic damping and the contact in `W`, rtol = atol = 1e-5). Both within
 /// 04-impact.md's criterion (0.01 km/h, 1 rpm) and converged (halving the tolerances moves
 /// less than the criterion); neither is stability-limited (the overdamped torsion modes of
 /// u0666 hold Dormand-Prince at its default tolerance to about ten times more steps: limit a
 /// fifth); and the exponential method needs at most three quarters of ROS34PW2's
-/// evaluations (measured: 529 against 951 for u0333, 555 against 1,057 for u0666).
+/// evaluations (measured: 395 against 951 for u0333, 405 against 1,057 for u0666; 529 and
+/// 555 at the former tolerances).
 #[test]
 fn flexible_full_club_exp_rk4_default_and_ros34pw2_match_dp45_within_0p01_kmh_1_rpm_and_the_default_takes_under_three_quarters_of_the_evaluations(
 ) {
@@ -262,7 +264,21 @@ fn flexible_full_club_exp_rk4_default_and_ros34pw2_match_dp45_within_0p01_kmh_1_
         let default = ImpactSolverParams::default();
         assert_eq!(
             base.attached().integration(),
-            (Method::ExpRk4, 5e-5, 1e-6),
+            (
+                default.flexible_method,
+                default.flexible_rtol,
+                default.flexible_atol
+            ),
+        );
+        // The same numbers as the rigid models' since 2026-12-25, so tell them apart.
+        let marked = ImpactSolverParams {
+            flexible_rtol: 1.25e-5,
+            flexible_atol: 2.5e-7,
+            ..default.clone()
+        };
+        assert_eq!(
+            base.with_solver(marked).attached().integration(),
+            (Method::ExpRk4, 1.25e-5, 2.5e-7),
             "a flexible shaft takes the flexible_* solver settings"
         );
         let run = |solver: ImpactSolverParams| {

@@ -89,13 +89,15 @@ pub struct ImpactSolverParams {
     /// (docs/impact.md, "The flexible club on the exponential method";
     /// tests/ode_impact_implicit.rs). Models without flexible bodies use `method`.
     pub flexible_method: Method,
-    /// Relative tolerance with flexible bodies. Default 5e-5 (the rigid models' `rtol` until
-    /// 2026-12-25, not re-studied when theirs went to 7e-5; `ros34pw2` was run at 1e-5).
-    /// At u0666 on 20 spread
-    /// deliveries the launch is within 2.1e-5 km/h and 0.028 rpm of Dormand-Prince at rtol
-    /// 1e-9, and halving both tolerances moves it by at most 1.6e-5 km/h and 0.017 rpm.
+    /// Relative tolerance with flexible bodies. Default 7e-5, as `rtol` (5e-5 until
+    /// 2026-12-25; `ros34pw2` was run at 1e-5). On 20 deliveries spread over the usable range
+    /// the launch is within 8.2e-5 km/h and 0.12 rpm of Dormand-Prince at rtol 1e-9 (u0666;
+    /// u0333 8.3e-5 km/h, 0.16 rpm; u0111 2.4e-4 km/h, 0.20 rpm), and halving both tolerances
+    /// moves it by at most 6.9e-5 km/h and 0.14 rpm; with 36 % (u0666) fewer evaluations than
+    /// at 5e-5 / 1e-6 (docs/impact.md, "The terminal step redone").
     pub flexible_rtol: f64,
-    /// Absolute tolerance with flexible bodies. Default 1e-6 (1e-5 with `ros34pw2`).
+    /// Absolute tolerance with flexible bodies. Default 3e-5, as `atol` (1e-6 until
+    /// 2026-12-25; 1e-5 with `ros34pw2`).
     pub flexible_atol: f64,
 }
 
@@ -108,8 +110,8 @@ impl Default for ImpactSolverParams {
             projection: false,
             method: Method::ExpRk4,
             flexible_method: Method::ExpRk4,
-            flexible_rtol: 5e-5,
-            flexible_atol: 1e-6,
+            flexible_rtol: 7e-5,
+            flexible_atol: 3e-5,
         }
     }
 }
