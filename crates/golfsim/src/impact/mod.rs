@@ -129,9 +129,9 @@ impl ContactParams {
                 k_b,
                 format!(
                     "must be > 0 and at most {MAX_COVER_STIFFNESS_NM_PER_RAD:e} N m/rad (the \
-                     identified value is 17.96; from 1e6 on the cover turns with the core and \
-                     the launch no longer changes, a stiffer spring only slows the solve until \
-                     it fails)"
+                     identified value is 17.96; from there on the cover turns with the core \
+                     and the launch no longer changes, a stiffer spring only slows the solve \
+                     until it fails)"
                 ),
             );
         }
@@ -144,8 +144,8 @@ impl ContactParams {
                 c_b,
                 format!(
                     "must be within [0, {MAX_COVER_DAMPING_NMS_PER_RAD}] N m s/rad (the \
-                     identified value is 2.03e-3; from 10 on the cover turns with the core, a \
-                     larger damping only slows the solve until it fails)"
+                     identified value is 2.03e-3; from there on the cover turns with the core, \
+                     a larger damping only slows the solve until it fails)"
                 ),
             );
         }
