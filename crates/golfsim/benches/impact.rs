@@ -13,6 +13,7 @@ use golfsim::impact::{
     Delivery, FreeBodyImpact, ImpactParams, ImpactRecording, ImpactSolverParams,
 };
 use golfsim::multibody::Inputs;
+use golfsim::ode::Method;
 
 fn model() -> FreeBodyImpact {
     FreeBodyImpact::new(
@@ -29,58 +30,42 @@ fn one_impact(c: &mut Criterion) {
     let d = Delivery::default();
     let mut group = c.benchmark_group("impact");
     group.sample_size(20);
-    group.bench_function("one_free_body_impact_default_exp_rk4", |b| {
-        b.iter(|| {
-            m.simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
-                .unwrap()
-                .launch
-        })
-    });
-    // The former default tolerances of the same method (until 2026-12-25).
-    let former = m.with_solver(ImpactSolverParams {
-        rtol: 5e-5,
-        atol: 1e-6,
-        ..ImpactSolverParams::default()
-    });
-    group.bench_function("one_free_body_impact_exp_rk4_rtol_5e-5_atol_1e-6", |b| {
-        b.iter(|| {
-            former
-                .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
-                .unwrap()
-                .launch
-        })
-    });
-    // The previous default (Dormand-Prince, rtol 1e-6, atol 1e-8), for comparison.
-    let tight = m.with_solver(ImpactSolverParams {
-        rtol: 1e-6,
-        atol: 1e-8,
-        method: golfsim::ode::Method::DormandPrince45,
-        ..ImpactSolverParams::default()
-    });
-    group.bench_function("one_free_body_impact_dormand_prince45_rtol_1e-6", |b| {
-        b.iter(|| {
-            tight
-                .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
-                .unwrap()
-                .launch
-        })
-    });
-    // The Rosenbrock-W method with the contact's structured solver at its operating point
+    // The default; the former default tolerances of the same method (until 2026-12-25);
+    // Dormand-Prince at its converged tolerance (the default before the exponential method);
+    // the Rosenbrock-W method with the contact's structured solver at its operating point
     // (rtol = atol = 1e-5: within the convergence criterion, docs/integrators.md).
-    let rosenbrock = m.with_solver(ImpactSolverParams {
-        rtol: 1e-5,
-        atol: 1e-5,
-        method: golfsim::ode::Method::Ros34pw2,
-        ..ImpactSolverParams::default()
-    });
-    group.bench_function("one_free_body_impact_ros34pw2_rtol_1e-5_atol_1e-5", |b| {
-        b.iter(|| {
-            rosenbrock
-                .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
-                .unwrap()
-                .launch
-        })
-    });
+    let defaults = ImpactSolverParams::default();
+    let solver = |method, rtol, atol| ImpactSolverParams {
+        method,
+        rtol,
+        atol,
+        ..defaults.clone()
+    };
+    for (name, params) in [
+        ("one_free_body_impact_default_exp_rk4", defaults.clone()),
+        (
+            "one_free_body_impact_exp_rk4_rtol_5e-5_atol_1e-6",
+            solver(Method::ExpRk4, 5e-5, 1e-6),
+        ),
+        (
+            "one_free_body_impact_dormand_prince45_rtol_1e-6",
+            solver(Method::DormandPrince45, 1e-6, 1e-8),
+        ),
+        (
+            "one_free_body_impact_ros34pw2_rtol_1e-5_atol_1e-5",
+            solver(Method::Ros34pw2, 1e-5, 1e-5),
+        ),
+    ] {
+        let model = m.with_solver(params);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                model
+                    .simulate(black_box(&d), "d", ImpactRecording::OutcomesOnly)
+                    .unwrap()
+                    .launch
+            })
+        });
+    }
     // One forward-dynamics evaluation (kinematics, both force elements, CRBA, the sparse
     // factorisation) at a state in contact.
     let o = m.simulate(&d, "d", ImpactRecording::History).unwrap();

@@ -125,6 +125,14 @@ impl Validator {
         }
     }
 
+    /// `value` must be finite and meet the caller's own rule: `ok` (whether it does, computed
+    /// from `value`), `rule` (what it says, pushed when it does not).
+    pub fn satisfies(&mut self, path: &str, value: f64, ok: bool, rule: impl Into<String>) {
+        if self.finite(path, value) && !ok {
+            self.push(path, value, rule);
+        }
+    }
+
     /// `value` must be finite and within the open interval `(low, high)`.
     pub fn strictly_within(&mut self, path: &str, value: f64, low: f64, high: f64) {
         if self.finite(path, value) && !(value > low && value < high) {

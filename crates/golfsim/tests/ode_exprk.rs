@@ -251,23 +251,19 @@ fn a_terminal_event_inside_a_step_ends_on_a_redone_step_100x_closer_than_the_int
             max_step_s,
             ..Default::default()
         };
-        let through = integrate(
-            &mut FadingContact { terminal: false },
-            0.0,
-            &[1.0, 0.0],
-            3.0,
-            &options,
-        )
-        .unwrap();
+        let solve = |terminal| {
+            integrate(
+                &mut FadingContact { terminal },
+                0.0,
+                &[1.0, 0.0],
+                3.0,
+                &options,
+            )
+            .unwrap()
+        };
+        let through = solve(false);
         let hit = &through.events[0];
-        let stopped = integrate(
-            &mut FadingContact { terminal: true },
-            0.0,
-            &[1.0, 0.0],
-            3.0,
-            &options,
-        )
-        .unwrap();
+        let stopped = solve(true);
         assert_eq!(stopped.stop, StopReason::Event { index: 0 });
         let (interpolated, at_step_end) = (
             (hit.y[1] - 1.0 / 3.0).abs(),

@@ -129,15 +129,13 @@ impl DriveParams {
     /// Checks every field; `path` names the section (`drive`).
     pub fn validate(&self, path: &str, v: &mut Validator) {
         let p = |f: &str| format!("{path}.{f}");
-        if v.finite(&p("longest_tee_m"), self.longest_tee_m)
-            && !(self.longest_tee_m > 0.0 && self.longest_tee_m <= LONGEST_LEGAL_TEE_M)
-        {
-            v.push(
-                p("longest_tee_m"),
-                self.longest_tee_m,
-                format!("must be within (0, {LONGEST_LEGAL_TEE_M}] (the rules' longest tee, 4 in)"),
-            );
-        }
+        let tee = self.longest_tee_m;
+        v.satisfies(
+            &p("longest_tee_m"),
+            tee,
+            tee > 0.0 && tee <= LONGEST_LEGAL_TEE_M,
+            format!("must be within (0, {LONGEST_LEGAL_TEE_M}] (the rules' longest tee, 4 in)"),
+        );
         v.within(&p("tee_depth_m"), self.tee_depth_m, 0.0, self.longest_tee_m);
         v.finite(&p("min_ball_distance_m"), self.min_ball_distance_m);
         v.strictly_within(&p("max_face_angle_deg"), self.max_face_angle_deg, 0.0, 90.0);

@@ -102,13 +102,12 @@ impl Delivery {
     pub fn validate(&self, path: &str, head: &Clubhead, v: &mut Validator) {
         let p = |f: &str| format!("{path}.{f}");
         let speed = self.club_speed_mps;
-        if v.finite(&p("club_speed_mps"), speed) && !(speed > 0.0 && speed <= 90.0) {
-            v.push(
-                p("club_speed_mps"),
-                speed,
-                "must be > 0 and at most 90 m/s (201 mph; the fastest drives are near 70)",
-            );
-        }
+        v.satisfies(
+            &p("club_speed_mps"),
+            speed,
+            speed > 0.0 && speed <= 90.0,
+            "must be > 0 and at most 90 m/s (201 mph; the fastest drives are near 70)",
+        );
         v.within(&p("attack_angle_deg"), self.attack_angle_deg, -45.0, 45.0);
         v.within(&p("club_path_deg"), self.club_path_deg, -45.0, 45.0);
         v.within(&p("face_angle_deg"), self.face_angle_deg, -45.0, 45.0);

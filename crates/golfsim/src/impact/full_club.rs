@@ -123,16 +123,15 @@ impl FullClubParams {
             0.5,
         );
         let f = self.grip_force_n;
-        if v.finite(&format!("{path}.grip_force_n"), f) && f > MAX_GRIP_FORCE_N {
-            v.push(
-                format!("{path}.grip_force_n"),
-                f,
-                format!(
-                    "must be at most {MAX_GRIP_FORCE_N} N (negative: estimated from the \
-                     delivery, 386.5 N at 50.5 m/s and about 740 N at 70 m/s)"
-                ),
-            );
-        }
+        v.satisfies(
+            &format!("{path}.grip_force_n"),
+            f,
+            f <= MAX_GRIP_FORCE_N,
+            format!(
+                "must be at most {MAX_GRIP_FORCE_N} N (negative: estimated from the delivery, \
+                 386.5 N at 50.5 m/s and about 740 N at 70 m/s)"
+            ),
+        );
         v.within(
             &format!("{path}.swing_centre_to_grip_m"),
             self.swing_centre_to_grip_m,

@@ -101,14 +101,13 @@ impl ContactParams {
             0.0,
         );
         let a = self.hysteretic_damping_s_per_m;
-        if v.finite(&p("hysteretic_damping_s_per_m"), a) && !(-1.0..=0.0).contains(&a) {
-            v.push(
-                p("hysteretic_damping_s_per_m"),
-                a,
-                "must be within [-1, 0] (a <= 0: the ball loses energy; -1 s/m would double the \
-                 force at 1 m/s of compression)",
-            );
-        }
+        v.satisfies(
+            &p("hysteretic_damping_s_per_m"),
+            a,
+            (-1.0..=0.0).contains(&a),
+            "must be within [-1, 0] (a <= 0: the ball loses energy; -1 s/m would double the \
+             force at 1 m/s of compression)",
+        );
         v.within(
             &p("friction_coefficient"),
             self.friction_coefficient,
@@ -121,34 +120,27 @@ impl ContactParams {
             0.0,
         );
         let k_b = self.cover_stiffness_nm_per_rad;
-        if v.finite(&p("cover_stiffness_nm_per_rad"), k_b)
-            && !(k_b > 0.0 && k_b <= MAX_COVER_STIFFNESS_NM_PER_RAD)
-        {
-            v.push(
-                p("cover_stiffness_nm_per_rad"),
-                k_b,
-                format!(
-                    "must be > 0 and at most {MAX_COVER_STIFFNESS_NM_PER_RAD:e} N m/rad (the \
-                     identified value is 17.96; from there on the cover turns with the core \
-                     and the launch no longer changes, a stiffer spring only slows the solve \
-                     until it fails)"
-                ),
-            );
-        }
+        v.satisfies(
+            &p("cover_stiffness_nm_per_rad"),
+            k_b,
+            k_b > 0.0 && k_b <= MAX_COVER_STIFFNESS_NM_PER_RAD,
+            format!(
+                "must be > 0 and at most {MAX_COVER_STIFFNESS_NM_PER_RAD:e} N m/rad (the \
+                 identified value is 17.96; from there on the cover turns with the core and the \
+                 launch no longer changes, a stiffer spring only slows the solve until it fails)"
+            ),
+        );
         let c_b = self.cover_damping_nms_per_rad;
-        if v.finite(&p("cover_damping_nms_per_rad"), c_b)
-            && !(0.0..=MAX_COVER_DAMPING_NMS_PER_RAD).contains(&c_b)
-        {
-            v.push(
-                p("cover_damping_nms_per_rad"),
-                c_b,
-                format!(
-                    "must be within [0, {MAX_COVER_DAMPING_NMS_PER_RAD}] N m s/rad (the \
-                     identified value is 2.03e-3; from there on the cover turns with the core, \
-                     a larger damping only slows the solve until it fails)"
-                ),
-            );
-        }
+        v.satisfies(
+            &p("cover_damping_nms_per_rad"),
+            c_b,
+            (0.0..=MAX_COVER_DAMPING_NMS_PER_RAD).contains(&c_b),
+            format!(
+                "must be within [0, {MAX_COVER_DAMPING_NMS_PER_RAD}] N m s/rad (the identified \
+                 value is 2.03e-3; from there on the cover turns with the core, a larger damping \
+                 only slows the solve until it fails)"
+            ),
+        );
         v.strictly_within(&p("cover_thickness_mm"), self.cover_thickness_mm, 0.0, 10.0);
     }
 }

@@ -592,35 +592,36 @@ impl Trace {
         }
     }
 
-    /// The earliest terminal event whose function changes sign over `step` (from `(t, w.y)`
-    /// to `(t_new, w.y_new)`, `w.k[fsal]` its end slope), located on the step's interpolant
-    /// as [`Trace::accept`] would; `None` if there is none. Nothing is recorded.
-    fn terminal_event_inside<S: OdeSystem + ?Sized>(
+    /// The events whose functions change sign over `step` (from `(t, w.y)` to `(t_new,
+    /// w.y_new)`, `w.k[fsal]` its end slope), each located on the step's interpolant (built
+    /// only when one crossed), earliest first; `w.g_new` holds the events at `t_new`. Nothing
+    /// is recorded.
+    fn located_crossings<S: OdeSystem + ?Sized>(
         &self,
         system: &mut S,
         w: &mut Work,
         step: Accepted,
-    ) -> Option<f64> {
+    ) -> Vec<(usize, f64)> {
         let n_events = w.g_old.len();
         if n_events == 0 {
-            return None;
+            return Vec::new();
         }
         system.events(step.t_new, &w.y_new, &mut w.g_new);
         let crossing = |i: usize, w: &Work, system: &S| {
-            system.event_terminal(i) && crosses(system.event_direction(i), w.g_old[i], w.g_new[i])
+            crosses(system.event_direction(i), w.g_old[i], w.g_new[i])
         };
         if !(0..n_events).any(|i| crossing(i, w, system)) {
-            return None;
+            return Vec::new();
         }
         (self.fill_dense)(w, step.h);
-        let mut earliest: Option<f64> = None;
+        let mut hits: Vec<(usize, f64)> = Vec::new();
         for i in 0..n_events {
             if crossing(i, w, system) {
-                let te = locate_event(system, i, step.t, step.h, w);
-                earliest = Some(earliest.map_or(te, |e| e.min(te)));
+                hits.push((i, locate_event(system, i, step.t, step.h, w)));
             }
         }
-        earliest
+        hits.sort_by(|a, b| a.1.total_cmp(&b.1));
+        hits
     }
 
     /// The bookkeeping of the accepted `step` from `(t, w.y)` to `(t_new, w.y_new)`: events
@@ -638,48 +639,47 @@ impl Trace {
         step: Accepted,
         stats: &mut SolverStats,
     ) -> Option<Solution> {
+        let hits = self.located_crossings(system, w, step);
+        self.accept_located(system, w, step, stats, hits)
+    }
+
+    /// [`Trace::accept`] with the step's events already found and located
+    /// ([`Trace::located_crossings`]).
+    fn accept_located<S: OdeSystem + ?Sized>(
+        &mut self,
+        system: &mut S,
+        w: &mut Work,
+        step: Accepted,
+        stats: &mut SolverStats,
+        hits: Vec<(usize, f64)>,
+    ) -> Option<Solution> {
         let Accepted { t, h, t_new, last } = step;
         let n = w.n;
         let n_events = w.g_old.len();
-        let mut crossed = false;
-        if n_events > 0 {
-            system.events(t_new, &w.y_new, &mut w.g_new);
-            crossed =
-                (0..n_events).any(|i| crosses(system.event_direction(i), w.g_old[i], w.g_new[i]));
-        }
-        if crossed || self.record.dense() {
+        // The interpolant is built already when an event crossed.
+        if hits.is_empty() && self.record.dense() {
             (self.fill_dense)(w, h);
         }
 
-        // Event location on the continuous solution of this step.
-        let mut terminal: Option<(usize, f64)> = None;
-        if crossed {
-            let mut hits: Vec<(usize, f64)> = Vec::new();
-            for i in 0..n_events {
-                if crosses(system.event_direction(i), w.g_old[i], w.g_new[i]) {
-                    let te = locate_event(system, i, t, h, w);
-                    hits.push((i, te));
-                }
+        // The events on the continuous solution of this step, up to a terminal one.
+        let mut terminal: Option<(usize, f64, Vec<f64>)> = None;
+        for (index, te) in hits {
+            let mut ye = vec![0.0; n];
+            evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
+            if system.event_terminal(index) {
+                terminal = Some((index, te, ye.clone()));
             }
-            hits.sort_by(|a, b| a.1.total_cmp(&b.1));
-            for (index, te) in hits {
-                let mut ye = vec![0.0; n];
-                evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
-                self.events.push(EventHit {
-                    index,
-                    t: te,
-                    y: ye,
-                });
-                if system.event_terminal(index) {
-                    terminal = Some((index, te));
-                    break;
-                }
+            self.events.push(EventHit {
+                index,
+                t: te,
+                y: ye,
+            });
+            if terminal.is_some() {
+                break;
             }
         }
 
-        if let Some((index, te)) = terminal {
-            let mut ye = vec![0.0; n];
-            evaluate_dense(&w.dense, n, (te - t) / h, &mut ye);
+        if let Some((index, te, ye)) = terminal {
             self.push_dense(step, w);
             if self.record.samples() {
                 self.samples.push((te, ye.clone()));
@@ -1043,8 +1043,9 @@ fn accept_with_end_slope<S: OdeSystem + ?Sized>(
     system.rhs(t_new, &w.y_new, &mut w.k[6]);
     stats.rhs_evaluations += 1;
     let step = Accepted { t, h, t_new, last };
+    let hits = trace.located_crossings(system, w, step);
     if redo_terminal {
-        if let Some(te) = trace.terminal_event_inside(system, w, step) {
+        if let Some(&(_, te)) = hits.iter().find(|(i, _)| system.event_terminal(*i)) {
             let redo = (te - t) * (1.0 + EVENT_REDO_OVERSHOOT);
             if redo < (1.0 - EVENT_REDO_OVERSHOOT) * h && redo > 0.0 {
                 stats.accepted_steps -= 1;
@@ -1053,7 +1054,7 @@ fn accept_with_end_slope<S: OdeSystem + ?Sized>(
             }
         }
     }
-    if let Some(solution) = trace.accept(system, w, step, stats) {
+    if let Some(solution) = trace.accept_located(system, w, step, stats, hits) {
         return Ok(AfterStep::Done(solution));
     }
     if !all_finite(&w.k[0]) {

@@ -288,17 +288,15 @@ impl ShaftParams {
             100.0,
         );
         let beta = self.damping_beta_s;
-        if v.finite(&p("damping_beta_s"), beta) && !(0.0..=MAX_DAMPING_BETA_S).contains(&beta) {
-            v.push(
-                p("damping_beta_s"),
-                beta,
-                format!(
-                    "must be within [0, {MAX_DAMPING_BETA_S}] s (the identified value is \
-                     0.006 s, about 8 % of critical on the first mode; 1 s makes it about 14 \
-                     times critical)"
-                ),
-            );
-        }
+        v.satisfies(
+            &p("damping_beta_s"),
+            beta,
+            (0.0..=MAX_DAMPING_BETA_S).contains(&beta),
+            format!(
+                "must be within [0, {MAX_DAMPING_BETA_S}] s (the identified value is 0.006 s, \
+                 about 8 % of critical on the first mode; 1 s makes it about 14 times critical)"
+            ),
+        );
         v.within(&p("grip.mass_kg"), self.grip.mass_kg, 0.0, 1.0);
         v.within(
             &p("grip.radius_of_gyration_m"),
