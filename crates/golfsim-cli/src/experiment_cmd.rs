@@ -3,8 +3,6 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
@@ -155,17 +153,8 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
         resume: args.resume,
         command_line: std::env::args().collect(),
     };
-    let interrupt = Arc::new(AtomicBool::new(false));
-    {
-        let flag = interrupt.clone();
-        ctrlc::set_handler(move || {
-            if flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-            eprintln!("\ninterrupted: stopping at the next safe point and writing the checkpoint (Ctrl-C again to abort)");
-        })
-        .context("cannot install the Ctrl-C handler")?;
-    }
+    let interrupt =
+        crate::interrupt_flag("stopping at the next safe point and writing the checkpoint")?;
     let bar = ProgressBar::new(1);
     bar.set_style(
         ProgressStyle::with_template(

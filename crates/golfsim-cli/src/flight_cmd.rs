@@ -14,6 +14,7 @@ use golfsim::flight::{
     write_trajectory_csv, FlightModel, FlightOutcome, Launch, LaunchState, Sampling,
 };
 use golfsim::output::write_atomic;
+use golfsim::parallel::BatchControl;
 use golfsim::params::Scenario;
 use golfsim::units::{Quantity, Speed, Yards, MPS_PER_MPH};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -272,13 +273,22 @@ fn run_batch(args: &FlightArgs, model: &FlightModel, path: &PathBuf) -> Result<E
     if rows.is_empty() {
         bail!("{}: no launches", path.display());
     }
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
     let bar = ProgressBar::new(rows.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} launches, {per_sec}, eta {eta}")
             .expect("valid template"),
     );
-    let results = batch::fly_all(model, rows, &|| bar.inc(1));
+    let control = BatchControl {
+        tick: &|| bar.inc(1),
+        interrupt: Some(&interrupt),
+    };
+    let results = batch::fly_all(model, rows, control);
     bar.finish_and_clear();
+    let results = match results {
+        Ok(r) => r,
+        Err(e) => return Ok(crate::interrupted_batch(e, "launches")),
+    };
     let mut failed = 0;
     for r in &results {
         if let Err(e) = &r.outcome {

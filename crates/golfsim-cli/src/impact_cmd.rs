@@ -16,6 +16,7 @@ use golfsim::impact::full_club::{
 use golfsim::impact::outcome::{fly, outcome_json, write_history_csv};
 use golfsim::impact::{Delivery, FreeBodyImpact, ImpactOutcome, ImpactRecording};
 use golfsim::output::write_atomic;
+use golfsim::parallel::BatchControl;
 use golfsim::params::Scenario;
 use golfsim::units::{radps_to_rpm, Quantity, Speed, Yards};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -407,7 +408,7 @@ fn print_summary(d: &Delivery, o: &ImpactOutcome, f: Option<&FlightOutcome>) {
     );
     println!("Impact");
     println!("  smash factor    {:.3}", o.smash_factor);
-    println!("  contact time    {:.1} us", o.contact_time_s * 1e6);
+    println!("  contact time    {}", contact_time(o.contact_time_s));
     println!("  peak force      {:.2} kN", o.peak_normal_force_n * 1e-3);
     println!("  normal impulse  {:.4} N s", o.normal_impulse_ns);
     println!("  normal COR      {:.4}", o.normal_cor);
@@ -423,6 +424,20 @@ fn print_summary(d: &Delivery, o: &ImpactOutcome, f: Option<&FlightOutcome>) {
         println!("  offline         {} {side}", Yards(f.offline_m.abs()));
         println!("  apex            {}", Yards(f.apex_m));
         println!("  flight time     {:.2} s", f.flight_time_s);
+    }
+}
+
+/// A contact time for people: 0.1 us resolution as usual, three significant digits below
+/// 10 us (a very stiff ball's contact lasts nanoseconds and must not print as 0.0 us).
+fn contact_time(t_s: f64) -> String {
+    let us = t_s * 1e6;
+    if us >= 10.0 {
+        format!("{us:.1} us")
+    } else if us >= 1e-3 {
+        let decimals = (2.0 - us.log10().floor()).max(0.0) as usize;
+        format!("{us:.decimals$} us")
+    } else {
+        format!("{us:.2e} us")
     }
 }
 
@@ -452,9 +467,18 @@ fn run_batch(
     if rows.is_empty() {
         bail!("{}: no deliveries", path.display());
     }
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
     let bar = progress(rows.len(), "impacts");
-    let results = batch::simulate_all(model, flight, rows, &|| bar.inc(1));
+    let control = BatchControl {
+        tick: &|| bar.inc(1),
+        interrupt: Some(&interrupt),
+    };
+    let results = batch::simulate_all(model, flight, rows, control);
     bar.finish_and_clear();
+    let results = match results {
+        Ok(r) => r,
+        Err(e) => return Ok(crate::interrupted_batch(e, "deliveries")),
+    };
     let mut failed = 0;
     for r in &results {
         if let Err(e) = &r.outcome {
@@ -498,9 +522,18 @@ fn run_face_map(
     }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
     let bar = progress(nx * nz, "face points");
-    let map = face_map(model, flight, delivery, q, [nx, nz], &|| bar.inc(1));
+    let control = BatchControl {
+        tick: &|| bar.inc(1),
+        interrupt: Some(&interrupt),
+    };
+    let map = face_map(model, flight, delivery, q, [nx, nz], control);
     bar.finish_and_clear();
+    let map = match map {
+        Ok(m) => m,
+        Err(e) => return Ok(crate::interrupted_batch(e, "face points")),
+    };
     for (y, z, e) in &map.failures {
         eprintln!("error: face point ({y:.2}, {z:.2}) mm: {e}");
     }
@@ -540,4 +573,18 @@ fn run_face_map(
     } else {
         ExitCode::from(1)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::contact_time;
+
+    #[test]
+    fn contact_times_keep_three_significant_digits_below_10_us() {
+        assert_eq!(contact_time(455.72e-6), "455.7 us");
+        assert_eq!(contact_time(3.5612e-6), "3.56 us");
+        assert_eq!(contact_time(1.6521e-7), "0.165 us");
+        // A ball stiffened to the rigid limit (k_v = 1e30) touches for 77 ps.
+        assert_eq!(contact_time(7.678e-11), "7.68e-5 us");
+    }
 }

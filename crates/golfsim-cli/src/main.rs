@@ -12,9 +12,12 @@ mod shaft_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
+use golfsim::parallel::Interrupted;
 use golfsim::params::Scenario;
 use golfsim::units::{self, Quantity};
 
@@ -78,6 +81,32 @@ impl Common {
             None => Ok(Scenario::default()),
         }
     }
+}
+
+/// Installs the Ctrl-C handler of a long command and returns its flag: the first Ctrl-C
+/// raises the flag and prints `message` (what the command does next); a second one exits at
+/// once with status 130.
+pub fn interrupt_flag(message: &'static str) -> Result<Arc<AtomicBool>> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let handler_flag = flag.clone();
+    ctrlc::set_handler(move || {
+        if handler_flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterrupted: {message} (Ctrl-C again to abort)");
+    })
+    .context("cannot install the Ctrl-C handler")?;
+    Ok(flag)
+}
+
+/// What a batch command does when its batch was interrupted: says how far it got, writes
+/// nothing, exits with status 130 (the shell's code for an interrupt).
+pub fn interrupted_batch(e: Interrupted, what: &str) -> ExitCode {
+    eprintln!(
+        "interrupted after {} of {} {what}: nothing written",
+        e.done, e.total
+    );
+    ExitCode::from(130)
 }
 
 /// Writes a batch's results (to `output` atomically, or to stdout) and turns the count of

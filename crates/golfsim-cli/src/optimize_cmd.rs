@@ -2,8 +2,6 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
@@ -187,17 +185,8 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode> {
     let objective = DriveObjective::new(&model, &space, base)?;
 
     // Ctrl-C: finish the generation, write the checkpoint.
-    let interrupt = Arc::new(AtomicBool::new(false));
-    {
-        let flag = interrupt.clone();
-        ctrlc::set_handler(move || {
-            if flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(130);
-            }
-            eprintln!("\ninterrupted: finishing this generation, then writing the checkpoint (Ctrl-C again to abort)");
-        })
-        .context("cannot install the Ctrl-C handler")?;
-    }
+    let interrupt =
+        crate::interrupt_flag("finishing this generation, then writing the checkpoint")?;
 
     let bar = ProgressBar::new(params.budget_evaluations);
     bar.set_style(

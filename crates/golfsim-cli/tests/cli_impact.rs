@@ -304,3 +304,48 @@ fn history_and_face_map_files_are_written() {
         .unwrap()
         .starts_with(b"\x89PNG"));
 }
+
+/// Ctrl-C on a long batch: the first SIGINT stops it, the command says how far it got,
+/// writes no output file (no half-written table) and exits with 130.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_batch_says_how_far_it_got_writes_nothing_and_exits_130() {
+    use std::process::{Command, Stdio};
+    let dir = temp_dir("interrupt");
+    let input = dir.join("deliveries.csv");
+    let rows = 200_000;
+    let mut csv = String::from("club_speed_mps,attack_angle_deg\n");
+    for i in 0..rows {
+        csv += &format!("{},{}\n", 45 + i % 10, -1 - (i % 3));
+    }
+    std::fs::write(&input, csv).unwrap();
+    let output = dir.join("out.csv");
+    let child = Command::new(env!("CARGO_BIN_EXE_golfsim"))
+        .args([
+            "impact",
+            "--deliveries",
+            input.to_str().unwrap(),
+            "--output",
+            output.to_str().unwrap(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("golfsim starts");
+    // Long enough to be inside the batch (the rows take tens of seconds), far from its end.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains(&format!("of {rows} deliveries: nothing written")),
+        "{stderr}"
+    );
+    assert!(!output.exists(), "an interrupted batch wrote {output:?}");
+    assert!(out.stdout.is_empty());
+}

@@ -5,6 +5,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughpu
 use golfsim::ball::BallParams;
 use golfsim::flight::batch::{fly_all, LaunchRow};
 use golfsim::flight::{EnvironmentParams, FlightModel, FlightParams, Launch, Sampling};
+use golfsim::parallel::BatchControl;
 use golfsim::units::MPS_PER_MPH;
 
 fn model() -> FlightModel {
@@ -58,7 +59,7 @@ fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("flight/batch");
     group.throughput(Throughput::Elements(rows.len() as u64));
     group.bench_function("1000_launches_all_cores", |b| {
-        b.iter(|| fly_all(&model, rows.clone(), &|| {}).len())
+        b.iter(|| fly_all(&model, rows.clone(), BatchControl::silent()).map_or(0, |r| r.len()))
     });
     group.finish();
 }

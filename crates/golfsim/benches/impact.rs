@@ -14,6 +14,7 @@ use golfsim::impact::{
 };
 use golfsim::multibody::Inputs;
 use golfsim::ode::Method;
+use golfsim::parallel::BatchControl;
 
 fn model() -> FreeBodyImpact {
     FreeBodyImpact::new(
@@ -110,7 +111,9 @@ fn batch(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(rows.len() as u64));
     group.bench_function("64_deliveries_all_cores", |b| {
-        b.iter(|| simulate_all(&m, None, rows.clone(), &|| {}).len())
+        b.iter(|| {
+            simulate_all(&m, None, rows.clone(), BatchControl::silent()).map_or(0, |r| r.len())
+        })
     });
     group.finish();
 }

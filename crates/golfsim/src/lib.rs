@@ -17,6 +17,7 @@ pub mod multibody;
 pub mod ode;
 pub mod optimize;
 pub mod output;
+pub mod parallel;
 pub mod params;
 pub mod plot;
 pub mod search;

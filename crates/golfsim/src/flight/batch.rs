@@ -7,10 +7,10 @@
 use std::io::Read;
 
 use nalgebra::Vector3;
-use rayon::prelude::*;
 use serde_json::json;
 
 use super::{FlightModel, FlightOutcome, Launch, LaunchState, Sampling};
+use crate::parallel::{par_map, BatchControl, Interrupted};
 use crate::units::{column_suffix_factor, Quantity, M_PER_YD};
 
 /// One input row: its line number in the file (1 is the header) and the launch it describes
@@ -246,28 +246,26 @@ pub struct RowResult {
     pub outcome: Result<FlightOutcome, String>,
 }
 
-/// Flies every readable row in parallel (rayon), in input order. `tick` is called once a row.
+/// Flies every readable row in parallel (rayon), in input order. `control` ticks once a row
+/// and stops the batch when its flag is raised ([`Interrupted`]: no partial result).
 pub fn fly_all(
     model: &FlightModel,
     rows: Vec<LaunchRow>,
-    tick: &(dyn Fn() + Sync),
-) -> Vec<RowResult> {
-    rows.into_par_iter()
-        .map(|row| {
-            let outcome = match &row.launch {
-                Err(e) => Err(e.clone()),
-                Ok((launch, height)) => {
-                    let z = height.unwrap_or(model.ball_radius_m());
-                    let state = LaunchState::new(launch, Vector3::new(0.0, 0.0, z));
-                    model
-                        .fly(&state, Sampling::OutcomesOnly)
-                        .map_err(|e| e.to_string())
-                }
-            };
-            tick();
-            RowResult { row, outcome }
-        })
-        .collect()
+    control: BatchControl<'_>,
+) -> Result<Vec<RowResult>, Interrupted> {
+    par_map(rows, control, |row| {
+        let outcome = match &row.launch {
+            Err(e) => Err(e.clone()),
+            Ok((launch, height)) => {
+                let z = height.unwrap_or(model.ball_radius_m());
+                let state = LaunchState::new(launch, Vector3::new(0.0, 0.0, z));
+                model
+                    .fly(&state, Sampling::OutcomesOnly)
+                    .map_err(|e| e.to_string())
+            }
+        };
+        RowResult { row, outcome }
+    })
 }
 
 /// The columns of the CSV output.
@@ -413,7 +411,7 @@ shot,ball_speed_mph,launch_angle_deg,backspin_rpm,sidespin_rpm,club_speed_mph
             &FlightParams::default(),
         )
         .unwrap();
-        let results = fly_all(&model, rows, &|| {});
+        let results = fly_all(&model, rows, BatchControl::silent()).unwrap();
         let lines: Vec<usize> = results.iter().map(|r| r.row.line).collect();
         assert_eq!(lines, [2, 3, 4, 5, 6, 7]);
         let ok: Vec<bool> = results.iter().map(|r| r.outcome.is_ok()).collect();

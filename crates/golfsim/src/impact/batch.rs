@@ -8,13 +8,13 @@
 
 use std::io::Read;
 
-use rayon::prelude::*;
 use serde_json::json;
 
 use super::freebody::{FreeBodyImpact, ImpactOutcome, ImpactRecording};
 use super::outcome::{fly, outcome_json};
 use super::Delivery;
 use crate::flight::{FlightModel, FlightOutcome};
+use crate::parallel::{par_map, BatchControl, Interrupted};
 use crate::units::{column_suffix_factor, radps_to_rpm, Quantity};
 
 /// One input row.
@@ -199,31 +199,29 @@ pub struct ImpactRowResult {
 }
 
 /// Simulates every readable row in parallel, in input order; flies each ball if `flight` is
-/// given. `tick` is called once a row.
+/// given. `control` ticks once a row and stops the batch when its flag is raised
+/// ([`Interrupted`]: no partial result).
 pub fn simulate_all(
     model: &FreeBodyImpact,
     flight: Option<&FlightModel>,
     rows: Vec<DeliveryRow>,
-    tick: &(dyn Fn() + Sync),
-) -> Vec<ImpactRowResult> {
-    rows.into_par_iter()
-        .map(|row| {
-            let outcome = match &row.delivery {
-                Err(e) => Err(e.clone()),
-                Ok(d) => model
-                    .simulate(d, "delivery", ImpactRecording::OutcomesOnly)
-                    .map_err(|e| e.to_string())
-                    .and_then(|o| match flight {
-                        None => Ok((o, None)),
-                        Some(f) => fly(f, &o)
-                            .map(|fo| (o, Some(fo)))
-                            .map_err(|e| e.to_string()),
-                    }),
-            };
-            tick();
-            ImpactRowResult { row, outcome }
-        })
-        .collect()
+    control: BatchControl<'_>,
+) -> Result<Vec<ImpactRowResult>, Interrupted> {
+    par_map(rows, control, |row| {
+        let outcome = match &row.delivery {
+            Err(e) => Err(e.clone()),
+            Ok(d) => model
+                .simulate(d, "delivery", ImpactRecording::OutcomesOnly)
+                .map_err(|e| e.to_string())
+                .and_then(|o| match flight {
+                    None => Ok((o, None)),
+                    Some(f) => fly(f, &o)
+                        .map(|fo| (o, Some(fo)))
+                        .map_err(|e| e.to_string()),
+                }),
+        };
+        ImpactRowResult { row, outcome }
+    })
 }
 
 /// The columns of the CSV output (the flight's only with a flight).
@@ -366,7 +364,7 @@ shot,club_speed_mph,attack_angle_deg,dynamic_loft_deg,impact_heel_toe_mm,swing_t
             9.81,
         )
         .unwrap();
-        let results = simulate_all(&model, None, rows, &|| {});
+        let results = simulate_all(&model, None, rows, BatchControl::silent()).unwrap();
         let lines: Vec<usize> = results.iter().map(|r| r.row.line).collect();
         assert_eq!(lines, [2, 3, 4, 5, 6, 7]);
         let ok: Vec<bool> = results.iter().map(|r| r.outcome.is_ok()).collect();

@@ -2,12 +2,11 @@
 //! the face for a given delivery, as CSV and as a contour plot with the 12 mm circle of the
 //! contact parameters' identification range (04-impact.md) marked.
 
-use rayon::prelude::*;
-
 use super::freebody::{FreeBodyImpact, ImpactOutcome, ImpactRecording};
 use super::outcome::fly;
 use super::Delivery;
 use crate::flight::FlightModel;
+use crate::parallel::{par_map, BatchControl, Interrupted};
 use crate::plot::{ContourPanel, Figure, Grid, Panel, Shape};
 use crate::units::MPS_PER_KMH;
 
@@ -137,44 +136,41 @@ pub struct FaceMap {
 
 /// Computes `quantity` over a `nx` x `nz` grid spanning [`FACE_MAP_WIDTH_MM`] x
 /// [`FACE_MAP_HEIGHT_MM`] about CF for `delivery` (its impact location is replaced), in
-/// parallel. `flight` is needed for carry and offline. `tick` is called once a point.
+/// parallel. `flight` is needed for carry and offline. `control` ticks once a point and stops
+/// the map when its flag is raised ([`Interrupted`]: no partial map).
 pub fn face_map(
     model: &FreeBodyImpact,
     flight: Option<&FlightModel>,
     delivery: &Delivery,
     quantity: FaceMapQuantity,
     [nx, nz]: [usize; 2],
-    tick: &(dyn Fn() + Sync),
-) -> FaceMap {
+    control: BatchControl<'_>,
+) -> Result<FaceMap, Interrupted> {
     let heel_toe_mm = Grid::linspace(-0.5 * FACE_MAP_WIDTH_MM, 0.5 * FACE_MAP_WIDTH_MM, nx);
     let vertical_mm = Grid::linspace(-0.5 * FACE_MAP_HEIGHT_MM, 0.5 * FACE_MAP_HEIGHT_MM, nz);
     let points: Vec<(f64, f64)> = vertical_mm
         .iter()
         .flat_map(|&z| heel_toe_mm.iter().map(move |&y| (y, z)))
         .collect();
-    let results: Vec<Result<f64, String>> = points
-        .par_iter()
-        .map(|&(y, z)| {
-            let d = Delivery {
-                impact_heel_toe_mm: y,
-                impact_vertical_mm: z,
-                ..delivery.clone()
-            };
-            let r = model
-                .simulate(&d, "delivery", ImpactRecording::OutcomesOnly)
-                .map_err(|e| e.to_string())
-                .and_then(|o| {
-                    let f = match (quantity.needs_flight(), flight) {
-                        (true, Some(fm)) => Some(fly(fm, &o).map_err(|e| e.to_string())?),
-                        (true, None) => return Err("carry and offline need a flight model".into()),
-                        _ => None,
-                    };
-                    Ok(quantity.value(&o, f.as_ref()))
-                });
-            tick();
-            r
-        })
-        .collect();
+    let results: Vec<Result<f64, String>> = par_map(points.clone(), control, |(y, z)| {
+        let d = Delivery {
+            impact_heel_toe_mm: y,
+            impact_vertical_mm: z,
+            ..delivery.clone()
+        };
+        let r = model
+            .simulate(&d, "delivery", ImpactRecording::OutcomesOnly)
+            .map_err(|e| e.to_string())
+            .and_then(|o| {
+                let f = match (quantity.needs_flight(), flight) {
+                    (true, Some(fm)) => Some(fly(fm, &o).map_err(|e| e.to_string())?),
+                    (true, None) => return Err("carry and offline need a flight model".into()),
+                    _ => None,
+                };
+                Ok(quantity.value(&o, f.as_ref()))
+            });
+        r
+    })?;
     let mut failures = Vec::new();
     let values = results
         .into_iter()
@@ -187,13 +183,13 @@ pub fn face_map(
             }
         })
         .collect();
-    FaceMap {
+    Ok(FaceMap {
         quantity,
         heel_toe_mm,
         vertical_mm,
         values,
         failures,
-    }
+    })
 }
 
 impl FaceMap {
@@ -273,8 +269,9 @@ mod tests {
             &Delivery::default(),
             FaceMapQuantity::BallSpeed,
             [5, 3],
-            &|| {},
-        );
+            BatchControl::silent(),
+        )
+        .unwrap();
         assert!(map.failures.is_empty(), "{:?}", map.failures);
         let v = |i: usize, j: usize| map.values[j * 5 + i];
         // The default head is symmetric heel-toe about its CG: mirrored points match.
