@@ -141,8 +141,70 @@ impl FlightArgs {
         if self.run {
             s.flight.run.enabled = true;
         }
-        s.validate().context("invalid options")?;
+        if let Err(e) = s.validate() {
+            // Name the option beside the field it set (a value from the scenario file keeps
+            // the field alone).
+            let mut m = e.to_string();
+            for (given, field, option) in [
+                (
+                    self.altitude.is_some(),
+                    "environment.air.altitude_m",
+                    "--altitude [m]",
+                ),
+                (
+                    self.temperature.is_some(),
+                    "environment.air.temperature_c",
+                    "--temperature [C]",
+                ),
+                (
+                    self.pressure.is_some(),
+                    "environment.air.pressure_pa",
+                    "--pressure [Pa]",
+                ),
+                (
+                    self.humidity.is_some(),
+                    "environment.air.relative_humidity_percent",
+                    "--humidity [%]",
+                ),
+                (
+                    self.wind.is_some(),
+                    "environment.wind.speed_mps",
+                    "--wind [m/s]",
+                ),
+                (
+                    self.wind_from.is_some(),
+                    "environment.wind.from_deg",
+                    "--wind-from [deg]",
+                ),
+            ] {
+                if given {
+                    m = m.replace(field, &format!("{option} ({field})"));
+                }
+            }
+            bail!("invalid options: {m}");
+        }
         Ok(s)
+    }
+
+    /// The launch options' names for the fields of [`Launch::validate`]'s messages (with
+    /// `--spin`, the back- and sidespin it gives are named as such).
+    fn launch_option_names(&self, message: &str) -> String {
+        let mut m = message.to_string();
+        for (field, option) in [
+            ("ball_speed_mps", "--ball-speed [m/s]"),
+            ("launch_angle_deg", "--launch-angle [deg]"),
+            ("azimuth_deg", "--azimuth [deg]"),
+            ("backspin_rpm", "--backspin [rpm]"),
+            ("sidespin_rpm", "--sidespin [rpm]"),
+        ] {
+            let named = if self.spin.is_some() && field.ends_with("spin_rpm") {
+                format!("--spin, --spin-axis [rpm, deg] give {field}")
+            } else {
+                option.to_string()
+            };
+            m = m.replace(field, &named);
+        }
+        m
     }
 
     fn launch(&self) -> Launch {
@@ -187,8 +249,8 @@ pub fn run(args: &FlightArgs) -> Result<ExitCode> {
     }
     let launch = args.launch();
     launch
-        .validate("--")
-        .map_err(|e| anyhow::anyhow!("{}", e.to_string().replace('_', "-")))?;
+        .validate("")
+        .map_err(|e| anyhow::anyhow!("{}", args.launch_option_names(&e.to_string())))?;
     let z = args.launch_height.unwrap_or(model.ball_radius_m());
     let state = LaunchState::new(&launch, Vector3::new(0.0, 0.0, z));
     let sampling = if args.trajectory.is_some() || args.plot.is_some() {

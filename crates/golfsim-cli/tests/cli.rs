@@ -66,7 +66,15 @@ fn bad_flags_fail_with_a_message_naming_the_option() {
         (vec!["flight", "--ball-speed", "70furlongs"], "unknown unit"),
         (
             vec!["flight", "--humidity", "120"],
-            "relative_humidity_percent",
+            "--humidity [%] (environment.air.relative_humidity_percent) = 120",
+        ),
+        (
+            vec!["flight", "--ball-speed", "1e9"],
+            "--ball-speed [m/s] = 1000000000: must be within [0, 150]",
+        ),
+        (
+            vec!["flight", "--spin", "40000", "--spin-axis", "10"],
+            "--spin, --spin-axis [rpm, deg] give backspin_rpm = 39392",
         ),
     ] {
         let out = golfsim(&args);
