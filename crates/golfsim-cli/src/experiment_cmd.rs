@@ -60,7 +60,7 @@ pub struct ExperimentArgs {
     #[arg(long)]
     quick: bool,
     /// Optimiser budget per optimisation [drives] (quick default 8; full: the scenario's).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     budget: Option<u64>,
     /// Seed (default: the scenario's optimize.seed).
     #[arg(long)]
@@ -213,6 +213,12 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
     })?;
     let manifest = runner.finish(status, summary)?;
     reporter.0.finish_and_clear();
+    if let (Some(b), None) = (args.budget, manifest.budget_evaluations) {
+        eprintln!(
+            "warning: --budget {b} was not used: this run of experiment {} did not optimise",
+            manifest.experiment
+        );
+    }
     if args.common.json {
         println!("{}", serde_json::to_string_pretty(&manifest)?);
     } else {

@@ -32,7 +32,7 @@ pub struct OptimizeArgs {
     #[arg(long)]
     seed: Option<u64>,
     /// Budget in drive evaluations (default: the scenario's optimize.budget_evaluations).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     budget: Option<u64>,
     /// Worker threads (0: all cores). The result does not depend on it.
     #[arg(long, default_value_t = 0, value_parser = crate::threads)]

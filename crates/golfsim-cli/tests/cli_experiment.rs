@@ -386,3 +386,27 @@ fn sweep_sets_the_parameter_and_a_bad_path_writes_nothing() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("club.head.no_such_deg"));
     assert!(!out.join("manifest.json").exists());
 }
+
+#[test]
+fn a_budget_for_a_run_that_does_not_optimise_is_reported_as_unused() {
+    let dir = temp_dir("loft-budget");
+    let out = dir.join("out");
+    let o = golfsim(&[
+        "experiment",
+        "loft",
+        "--quick",
+        "--budget",
+        "5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(
+            "warning: --budget 5 was not used: this run of experiment loft did not optimise"
+        ),
+        "{err}"
+    );
+    assert!(read_json(&out.join("manifest.json"))["budget_evaluations"].is_null());
+}

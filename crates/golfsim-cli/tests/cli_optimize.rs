@@ -133,3 +133,19 @@ fn a_thread_count_above_1024_is_refused_before_any_thread_starts() {
         );
     }
 }
+
+#[test]
+fn a_zero_budget_is_refused_naming_the_option_before_anything_runs() {
+    for cmd in [
+        &["optimize", "--budget", "0"][..],
+        &["experiment", "mass", "--quick", "--budget", "0"][..],
+    ] {
+        let out = golfsim(cmd);
+        assert_eq!(out.status.code(), Some(2), "{cmd:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("invalid value '0' for '--budget <BUDGET>': 0 is not in 1.."),
+            "{cmd:?}: {err}"
+        );
+    }
+}

@@ -705,6 +705,18 @@ impl Figure {
     pub fn save(&self, path: &Path) -> Result<(), PlotError> {
         let format = Format::of(path)?;
         self.validate()?;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            if !dir.is_dir() {
+                // Said before drawing: the PNG encoder would report it as an image error.
+                return Err(PlotError::Io {
+                    path: path.to_path_buf(),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        format!("no directory {}", dir.display()),
+                    ),
+                });
+            }
+        }
         canvas::ensure_font()?;
         let tmp = temp_path(path, format);
         let result = self.write_to(&tmp, format, path);
@@ -740,8 +752,9 @@ impl Figure {
                     root.present().map_err(|e| draw_err(e.to_string()))?;
                 }
                 let text = svg_fix_up(&text, self.width_px, self.height_px);
+                // Named by the figure's path: the temporary name is ours, not the user's.
                 std::fs::write(tmp, text).map_err(|source| PlotError::Io {
-                    path: tmp.to_path_buf(),
+                    path: path.to_path_buf(),
                     source,
                 })
             }

@@ -203,9 +203,19 @@ fn atomic_write_leaves_only_the_target() {
         ..fig.clone()
     };
     assert!(bad.save(&d.join("bad.png")).is_err());
-    // a directory that does not exist: an I/O error, nothing written
-    let e = fig.save(&d.join("missing").join("x.svg")).unwrap_err();
-    assert!(matches!(e, PlotError::Io { .. }), "{e}");
+    // a directory that does not exist: an I/O error naming the figure's path (not our
+    // temporary name) and the directory, for both formats; nothing written
+    for name in ["x.svg", "x.png"] {
+        let target = d.join("missing").join(name);
+        let e = fig.save(&target).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, PlotError::Io { .. }), "{msg}");
+        assert!(
+            msg.contains(&format!("'{}'", target.display())) && msg.contains("no directory"),
+            "{msg}"
+        );
+        assert!(!msg.contains(".tmp-"), "{msg}");
+    }
     assert_eq!(files_in(&d), vec!["out.png", "out.svg"]);
     std::fs::remove_dir_all(&d).unwrap();
 }
