@@ -73,6 +73,11 @@ pub fn run(args: &DriveArgs) -> Result<ExitCode> {
             ),
         },
     };
+    if let Some(dir) = &args.out {
+        // Before the run: an output directory that cannot be made fails the command at once,
+        // not after the summary has been printed.
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
     let clock = Instant::now();
     let model = DriveModel::new(&scenario)?;
     let mut times = PhaseTimes::default();
@@ -187,7 +192,6 @@ fn print_summary(model: &DriveModel, o: &DriveOutcome, source: &str, elapsed: f6
 }
 
 fn write_outputs(model: &DriveModel, run: &golfsim::drive::DriveRun, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let t_stop = match &run.result {
         Ok(o) => o.impact_time_s,
         Err(_) => run.swing.solution.t,

@@ -192,3 +192,22 @@ fn the_shipped_flexible_swing_reproduces_its_optimiser_run_and_warns_about_the_d
     assert!(warnings[0].as_str().unwrap().contains("droop"));
     assert!(String::from_utf8_lossy(&out.stderr).contains("warning: peak shaft droop"));
 }
+
+#[test]
+fn an_out_directory_that_cannot_be_made_fails_before_the_run_prints_anything() {
+    let dir = temp_dir("bad-out");
+    let file = dir.join("a_file");
+    std::fs::write(&file, "not a directory").unwrap();
+    let out = golfsim(&["drive", "--out", file.join("out").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        out.stdout.is_empty(),
+        "printed a summary before failing: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("cannot create") && err.contains("a_file"),
+        "{err}"
+    );
+}
