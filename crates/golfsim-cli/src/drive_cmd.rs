@@ -73,13 +73,14 @@ pub fn run(args: &DriveArgs) -> Result<ExitCode> {
             ),
         },
     };
-    if let Some(dir) = &args.out {
-        // Before the run: an output directory that cannot be made fails the command at once,
-        // not after the summary has been printed.
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
     let clock = Instant::now();
     let model = DriveModel::new(&scenario)?;
+    if let Some(dir) = &args.out {
+        // Before the run: an output directory that cannot be made fails the command at once,
+        // not after the summary has been printed (and after the model: an invalid one leaves
+        // no empty directory behind).
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
     let mut times = PhaseTimes::default();
     let run = model
         .run(&timings, &mut times)

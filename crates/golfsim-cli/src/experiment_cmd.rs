@@ -7,8 +7,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use golfsim::experiments::{
-    figures, free_body, loft, mass, shaft_profile, sweep, ExperimentOptions, Reporter, Runner,
-    Size, Status,
+    self, figures, free_body, loft, mass, shaft_profile, sweep, ExperimentOptions, Reporter,
+    Runner, Size, Status,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -153,6 +153,19 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
         resume: args.resume,
         command_line: std::env::args().collect(),
     };
+    if let Some(b) = args.budget {
+        if !experiments::optimises(args.name.name(), args.reoptimize) {
+            eprintln!(
+                "warning: --budget {b} will not be used: experiment {} does not optimise{}",
+                args.name.name(),
+                if matches!(args.name, Experiment::Sweep) {
+                    " without --reoptimize"
+                } else {
+                    ""
+                }
+            );
+        }
+    }
     let interrupt =
         crate::interrupt_flag("stopping at the next safe point and writing the checkpoint")?;
     let bar = ProgressBar::new(1);
@@ -213,12 +226,6 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
     })?;
     let manifest = runner.finish(status, summary)?;
     reporter.0.finish_and_clear();
-    if let (Some(b), None) = (args.budget, manifest.budget_evaluations) {
-        eprintln!(
-            "warning: --budget {b} was not used: this run of experiment {} did not optimise",
-            manifest.experiment
-        );
-    }
     if args.common.json {
         println!("{}", serde_json::to_string_pretty(&manifest)?);
     } else {

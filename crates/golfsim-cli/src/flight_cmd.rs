@@ -14,10 +14,8 @@ use golfsim::flight::{
     write_trajectory_csv, FlightModel, FlightOutcome, Launch, LaunchState, Sampling,
 };
 use golfsim::output::write_atomic;
-use golfsim::parallel::BatchControl;
 use golfsim::params::Scenario;
 use golfsim::units::{Quantity, Speed, Yards, MPS_PER_MPH};
-use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
 use serde_json::json;
 
@@ -144,8 +142,7 @@ impl FlightArgs {
         if let Err(e) = s.validate() {
             // Name the option beside the field it set (a value from the scenario file keeps
             // the field alone).
-            let mut m = e.to_string();
-            for (given, field, option) in [
+            let names: Vec<(&str, String)> = [
                 (
                     self.altitude.is_some(),
                     "environment.air.altitude_m",
@@ -176,11 +173,12 @@ impl FlightArgs {
                     "environment.wind.from_deg",
                     "--wind-from [deg]",
                 ),
-            ] {
-                if given {
-                    m = m.replace(field, &format!("{option} ({field})"));
-                }
-            }
+            ]
+            .into_iter()
+            .filter(|(given, _, _)| *given)
+            .map(|(_, field, option)| (field, format!("{option} ({field})")))
+            .collect();
+            let m = crate::name_options(&e.to_string(), &names);
             bail!("invalid options: {m}");
         }
         Ok(s)
@@ -189,22 +187,24 @@ impl FlightArgs {
     /// The launch options' names for the fields of [`Launch::validate`]'s messages (with
     /// `--spin`, the back- and sidespin it gives are named as such).
     fn launch_option_names(&self, message: &str) -> String {
-        let mut m = message.to_string();
-        for (field, option) in [
+        let names: Vec<(&str, String)> = [
             ("ball_speed_mps", "--ball-speed [m/s]"),
             ("launch_angle_deg", "--launch-angle [deg]"),
             ("azimuth_deg", "--azimuth [deg]"),
             ("backspin_rpm", "--backspin [rpm]"),
             ("sidespin_rpm", "--sidespin [rpm]"),
-        ] {
+        ]
+        .into_iter()
+        .map(|(field, option)| {
             let named = if self.spin.is_some() && field.ends_with("spin_rpm") {
                 format!("--spin, --spin-axis [rpm, deg] give {field}")
             } else {
                 option.to_string()
             };
-            m = m.replace(field, &named);
-        }
-        m
+            (field, named)
+        })
+        .collect();
+        crate::name_options(message, &names)
     }
 
     fn launch(&self) -> Launch {
@@ -326,6 +326,7 @@ fn print_summary(l: &Launch, model: &FlightModel, f: &FlightOutcome) {
 }
 
 fn run_batch(args: &FlightArgs, model: &FlightModel, path: &PathBuf) -> Result<ExitCode> {
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let (rows, warnings) = batch::read_launches(file)?;
@@ -335,21 +336,11 @@ fn run_batch(args: &FlightArgs, model: &FlightModel, path: &PathBuf) -> Result<E
     if rows.is_empty() {
         bail!("{}: no launches", path.display());
     }
-    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
-    let bar = ProgressBar::new(rows.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} launches, {per_sec}, eta {eta}")
-            .expect("valid template"),
-    );
-    let control = BatchControl {
-        tick: &|| bar.inc(1),
-        interrupt: Some(&interrupt),
-    };
-    let results = batch::fly_all(model, rows, control);
-    bar.finish_and_clear();
-    let results = match results {
+    let results = match crate::interruptible(&interrupt, rows.len(), "launches", |c| {
+        batch::fly_all(model, rows, c)
+    }) {
         Ok(r) => r,
-        Err(e) => return Ok(crate::interrupted_batch(e, "launches")),
+        Err(code) => return Ok(code),
     };
     let mut failed = 0;
     for r in &results {

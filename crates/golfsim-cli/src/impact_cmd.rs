@@ -16,10 +16,8 @@ use golfsim::impact::full_club::{
 use golfsim::impact::outcome::{fly, outcome_json, write_history_csv};
 use golfsim::impact::{Delivery, FreeBodyImpact, ImpactOutcome, ImpactRecording};
 use golfsim::output::write_atomic;
-use golfsim::parallel::BatchControl;
 use golfsim::params::Scenario;
 use golfsim::units::{radps_to_rpm, Quantity, Speed, Yards};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::{quantity, Common};
 
@@ -183,8 +181,7 @@ impl ImpactArgs {
 
 /// Validation messages name the options: `delivery.club_speed_mps` -> `--club-speed`.
 fn option_names(message: &str) -> String {
-    let mut m = message.to_string();
-    for (field, option) in [
+    let names: Vec<(String, &str)> = [
         ("club_speed_mps", "--club-speed [m/s]"),
         ("attack_angle_deg", "--attack-angle [deg]"),
         ("club_path_deg", "--club-path [deg]"),
@@ -196,11 +193,12 @@ fn option_names(message: &str) -> String {
         ("lie_rate_rpm", "--lie-rate [rpm]"),
         ("impact_heel_toe_mm", "--impact-heel-toe [mm]"),
         ("impact_vertical_mm", "--impact-vertical [mm]"),
-    ] {
-        m = m.replace(&format!("delivery.{field}"), option);
-        m = m.replace(field, option);
-    }
-    m
+    ]
+    .into_iter()
+    // The path ("delivery.x") first, then the bare field.
+    .flat_map(|(f, o)| [(format!("delivery.{f}"), o), (f.to_string(), o)])
+    .collect();
+    crate::name_options(message, &names)
 }
 
 pub fn run(args: &ImpactArgs) -> Result<ExitCode> {
@@ -431,25 +429,17 @@ fn print_summary(d: &Delivery, o: &ImpactOutcome, f: Option<&FlightOutcome>) {
 /// 10 us (a very stiff ball's contact lasts nanoseconds and must not print as 0.0 us).
 fn contact_time(t_s: f64) -> String {
     let us = t_s * 1e6;
-    if us >= 10.0 {
+    // The format follows the value rounded to three significant digits, so that 9.9996 us
+    // prints as 10.0 us, not 10.00.
+    let rounded: f64 = format!("{us:.2e}").parse().unwrap_or(us);
+    if rounded >= 10.0 || !rounded.is_finite() {
         format!("{us:.1} us")
-    } else if us >= 1e-3 {
-        let decimals = (2.0 - us.log10().floor()).max(0.0) as usize;
+    } else if rounded >= 1e-3 {
+        let decimals = (2.0 - rounded.log10().floor()).max(0.0) as usize;
         format!("{us:.decimals$} us")
     } else {
         format!("{us:.2e} us")
     }
-}
-
-fn progress(n: usize, what: &str) -> ProgressBar {
-    let bar = ProgressBar::new(n as u64);
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {what}, {{per_sec}}, eta {{eta}}"
-        ))
-        .expect("valid template"),
-    );
-    bar
 }
 
 fn run_batch(
@@ -458,6 +448,7 @@ fn run_batch(
     flight: Option<&FlightModel>,
     path: &PathBuf,
 ) -> Result<ExitCode> {
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let (rows, warnings) = batch::read_deliveries(file)?;
@@ -467,17 +458,11 @@ fn run_batch(
     if rows.is_empty() {
         bail!("{}: no deliveries", path.display());
     }
-    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
-    let bar = progress(rows.len(), "impacts");
-    let control = BatchControl {
-        tick: &|| bar.inc(1),
-        interrupt: Some(&interrupt),
-    };
-    let results = batch::simulate_all(model, flight, rows, control);
-    bar.finish_and_clear();
-    let results = match results {
+    let results = match crate::interruptible(&interrupt, rows.len(), "deliveries", |c| {
+        batch::simulate_all(model, flight, rows, c)
+    }) {
         Ok(r) => r,
-        Err(e) => return Ok(crate::interrupted_batch(e, "deliveries")),
+        Err(code) => return Ok(code),
     };
     let mut failed = 0;
     for r in &results {
@@ -520,19 +505,22 @@ fn run_face_map(
     if !(2..=401).contains(&nx) || !(2..=401).contains(&nz) {
         bail!("--face-map-grid {nx} {nz}: each count must be within [2, 401]");
     }
+    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
+    // Made before the map (a directory that cannot be made fails at once), removed again if
+    // the map is interrupted and the directory was new.
+    let created = !args.out.exists();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    let interrupt = crate::interrupt_flag("stopping; nothing will be written")?;
-    let bar = progress(nx * nz, "face points");
-    let control = BatchControl {
-        tick: &|| bar.inc(1),
-        interrupt: Some(&interrupt),
-    };
-    let map = face_map(model, flight, delivery, q, [nx, nz], control);
-    bar.finish_and_clear();
-    let map = match map {
+    let map = match crate::interruptible(&interrupt, nx * nz, "face points", |c| {
+        face_map(model, flight, delivery, q, [nx, nz], c)
+    }) {
         Ok(m) => m,
-        Err(e) => return Ok(crate::interrupted_batch(e, "face points")),
+        Err(code) => {
+            if created {
+                let _ = std::fs::remove_dir(&args.out);
+            }
+            return Ok(code);
+        }
     };
     for (y, z, e) in &map.failures {
         eprintln!("error: face point ({y:.2}, {z:.2}) mm: {e}");
@@ -584,6 +572,9 @@ mod tests {
         assert_eq!(contact_time(455.72e-6), "455.7 us");
         assert_eq!(contact_time(3.5612e-6), "3.56 us");
         assert_eq!(contact_time(1.6521e-7), "0.165 us");
+        // Values that round up to the next decade keep three digits.
+        assert_eq!(contact_time(9.9996e-6), "10.0 us");
+        assert_eq!(contact_time(0.99996e-6), "1.00 us");
         // A ball stiffened to the rigid limit (k_v = 1e30) touches for 77 ps.
         assert_eq!(contact_time(7.678e-11), "7.68e-5 us");
     }

@@ -17,9 +17,10 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
-use golfsim::parallel::Interrupted;
+use golfsim::parallel::{BatchControl, Interrupted};
 use golfsim::params::Scenario;
 use golfsim::units::{self, Quantity};
+use indicatif::{ProgressBar, ProgressStyle};
 
 /// Predictive simulation of a golf drive: golfer, flexible club, impact, ball flight.
 #[derive(Parser, Debug)]
@@ -99,14 +100,47 @@ pub fn interrupt_flag(message: &'static str) -> Result<Arc<AtomicBool>> {
     Ok(flag)
 }
 
-/// What a batch command does when its batch was interrupted: says how far it got, writes
-/// nothing, exits with status 130 (the shell's code for an interrupt).
-pub fn interrupted_batch(e: Interrupted, what: &str) -> ExitCode {
-    eprintln!(
-        "interrupted after {} of {} {what}: nothing written",
-        e.done, e.total
+/// A batch of `n` items under a progress bar (`pos/len {what}`) and Ctrl-C (the flag of
+/// [`interrupt_flag`], installed by the caller before it reads its input): the batch's
+/// result, or, if it was interrupted, the exit code 130 after saying how far it got and that
+/// nothing was written.
+pub fn interruptible<T>(
+    interrupt: &AtomicBool,
+    n: usize,
+    what: &str,
+    batch: impl FnOnce(BatchControl<'_>) -> std::result::Result<T, Interrupted>,
+) -> std::result::Result<T, ExitCode> {
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} {what}, {{per_sec}}, eta {{eta}}"
+        ))
+        .expect("valid template"),
     );
-    ExitCode::from(130)
+    let tick = || bar.inc(1);
+    let result = batch(BatchControl {
+        tick: &tick,
+        interrupt: Some(interrupt),
+    });
+    bar.finish_and_clear();
+    result.map_err(|e| {
+        eprintln!(
+            "interrupted after {} of {} {what}: nothing written",
+            e.done, e.total
+        );
+        ExitCode::from(130)
+    })
+}
+
+/// The field-to-option replacements of an error message: each `field` of `names` that the
+/// message mentions becomes its option (the library names scenario fields, the command line
+/// its options).
+pub fn name_options(message: &str, names: &[(impl AsRef<str>, impl AsRef<str>)]) -> String {
+    let mut m = message.to_string();
+    for (field, option) in names {
+        m = m.replace(field.as_ref(), option.as_ref());
+    }
+    m
 }
 
 /// Writes a batch's results (to `output` atomically, or to stdout) and turns the count of

@@ -403,9 +403,7 @@ fn a_budget_for_a_run_that_does_not_optimise_is_reported_as_unused() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains(
-            "warning: --budget 5 was not used: this run of experiment loft did not optimise"
-        ),
+        err.contains("warning: --budget 5 will not be used: experiment loft does not optimise"),
         "{err}"
     );
     assert!(read_json(&out.join("manifest.json"))["budget_evaluations"].is_null());

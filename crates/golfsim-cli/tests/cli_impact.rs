@@ -306,11 +306,14 @@ fn history_and_face_map_files_are_written() {
 }
 
 /// Ctrl-C on a long batch: the first SIGINT stops it, the command says how far it got,
-/// writes no output file (no half-written table) and exits with 130.
-#[cfg(unix)]
+/// writes no output file (no half-written table) and exits with 130. The signal is sent once
+/// the process has installed its handler (`SigCgt` in `/proc/PID/status`), on one worker
+/// thread so that the batch (with its flights) lasts far longer than the wait.
+#[cfg(target_os = "linux")]
 #[test]
 fn an_interrupted_batch_says_how_far_it_got_writes_nothing_and_exits_130() {
     use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
     let dir = temp_dir("interrupt");
     let input = dir.join("deliveries.csv");
     let rows = 200_000;
@@ -325,15 +328,38 @@ fn an_interrupted_batch_says_how_far_it_got_writes_nothing_and_exits_130() {
             "impact",
             "--deliveries",
             input.to_str().unwrap(),
+            "--fly",
             "--output",
             output.to_str().unwrap(),
         ])
+        .env("RAYON_NUM_THREADS", "1")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("golfsim starts");
-    // Long enough to be inside the batch (the rows take tens of seconds), far from its end.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    // Wait for the handler: bit 2 (SIGINT) of the caught-signals mask.
+    let status = format!("/proc/{}/status", child.id());
+    let start = Instant::now();
+    let caught = || {
+        std::fs::read_to_string(&status)
+            .ok()
+            .and_then(|s| {
+                let mask = s.lines().find(|l| l.starts_with("SigCgt:"))?[7..]
+                    .trim()
+                    .to_string();
+                u64::from_str_radix(&mask, 16).ok()
+            })
+            .is_some_and(|m| m & 0x2 != 0)
+    };
+    while !caught() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no SIGINT handler after 60 s"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Inside the batch (the CSV is read after the handler is installed).
+    std::thread::sleep(Duration::from_millis(500));
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()

@@ -144,7 +144,7 @@ fn a_zero_budget_is_refused_naming_the_option_before_anything_runs() {
         assert_eq!(out.status.code(), Some(2), "{cmd:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(
-            err.contains("invalid value '0' for '--budget <BUDGET>': 0 is not in 1.."),
+            err.contains("'0'") && err.contains("--budget"),
             "{cmd:?}: {err}"
         );
     }

@@ -3,7 +3,8 @@
 //! through [`par_map`], which ticks after every item and, once the caller's interrupt flag
 //! is raised (the command line's Ctrl-C handler), starts no further item. A batch that was
 //! interrupted returns [`Interrupted`] with its count, never a partial result, so that a
-//! caller cannot write half a table by mistake.
+//! caller cannot write half a table by mistake. The experiments' maps
+//! ([`crate::experiments::par_map`]) are the same map without a flag.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -50,22 +51,20 @@ pub struct Interrupted {
     pub total: usize,
 }
 
-/// `f` over `items` in parallel, in the items' order; [`Interrupted`] if the flag was raised
-/// before the last item started (an interrupt that comes after every item has started
-/// changes nothing: the items in flight finish and the batch is whole).
-pub fn par_map<T, R, F>(
-    items: Vec<T>,
-    control: BatchControl<'_>,
-    f: F,
-) -> Result<Vec<R>, Interrupted>
+/// `f` over `items` (a `Vec`, a slice, a range: anything rayon indexes) in parallel, in the
+/// items' order; [`Interrupted`] if the flag was raised at any time before the batch
+/// returned, even after its last item had started (the caller was told that nothing will be
+/// written: a batch the user stopped is a stopped batch, whole or not).
+pub fn par_map<I, R, F>(items: I, control: BatchControl<'_>, f: F) -> Result<Vec<R>, Interrupted>
 where
-    T: Send,
+    I: IntoParallelIterator,
+    I::Iter: IndexedParallelIterator,
     R: Send,
-    F: Fn(T) -> R + Sync + Send,
+    F: Fn(I::Item) -> R + Sync,
 {
+    let items = items.into_par_iter();
     let total = items.len();
     let out: Vec<Option<R>> = items
-        .into_par_iter()
         .map(|item| {
             if control.stopped() {
                 return None;
@@ -75,8 +74,8 @@ where
             Some(r)
         })
         .collect();
-    let done = out.iter().filter(|r| r.is_some()).count();
-    if done < total {
+    if control.stopped() {
+        let done = out.iter().filter(|r| r.is_some()).count();
         return Err(Interrupted { done, total });
     }
     Ok(out.into_iter().flatten().collect())
@@ -94,7 +93,7 @@ mod tests {
             ticks.fetch_add(1, Ordering::Relaxed);
         };
         let out = par_map(
-            (0..1000).collect(),
+            (0..1000).collect::<Vec<u64>>(),
             BatchControl::ticking(&tick),
             |x: u64| x * x,
         )
@@ -111,7 +110,7 @@ mod tests {
             tick: &|| {},
             interrupt: Some(&flag),
         };
-        let r = par_map((0..100).collect(), control, |x: u32| {
+        let r = par_map((0..100).collect::<Vec<u32>>(), control, |x: u32| {
             ran.fetch_add(1, Ordering::Relaxed);
             x
         });
@@ -123,6 +122,31 @@ mod tests {
             })
         );
         assert_eq!(ran.load(Ordering::Relaxed), 0);
+    }
+
+    #[test]
+    fn a_flag_raised_by_the_last_item_still_interrupts_the_whole_batch() {
+        let flag = AtomicBool::new(false);
+        let ticks = AtomicUsize::new(0);
+        let tick = || {
+            if ticks.fetch_add(1, Ordering::Relaxed) + 1 == 50 {
+                flag.store(true, Ordering::Relaxed);
+            }
+        };
+        let control = BatchControl {
+            tick: &tick,
+            interrupt: Some(&flag),
+        };
+        // Slices map by reference too.
+        let items: Vec<u32> = (0..50).collect();
+        let r = par_map(&items[..], control, |x: &u32| *x);
+        assert_eq!(
+            r,
+            Err(Interrupted {
+                done: 50,
+                total: 50
+            })
+        );
     }
 
     #[test]
@@ -139,7 +163,7 @@ mod tests {
             tick: &tick,
             interrupt: Some(&flag),
         };
-        let err = par_map((0..100_000).collect(), control, |x: u32| {
+        let err = par_map((0..100_000).collect::<Vec<u32>>(), control, |x: u32| {
             std::thread::sleep(std::time::Duration::from_micros(20));
             x
         })

@@ -481,12 +481,13 @@ impl<'a> Runner<'a> {
         self.note("scenario.toml");
         let mut files = self.files.lock().map(|f| f.clone()).unwrap_or_default();
         files.push("manifest.json".into());
-        let optimises = matches!(self.name, "mass" | "shaft-profile")
-            || self
-                .settings
+        let optimises = optimises(
+            self.name,
+            self.settings
                 .lock()
                 .map(|s| s.get("reoptimize") == Some(&Value::Bool(true)))
-                .unwrap_or(false);
+                .unwrap_or(false),
+        );
         let manifest = Manifest {
             format: "golfsim-experiment-manifest-1".into(),
             experiment: self.name.into(),
@@ -660,22 +661,23 @@ pub fn was_interrupted(r: &OptimizeResult) -> bool {
     r.stop == StopReason::Interrupted
 }
 
+/// Whether a run of experiment `name` optimises swings, and so spends an optimiser budget:
+/// `mass` and `shaft-profile` always, `sweep` when it re-optimises each value.
+pub fn optimises(name: &str, sweep_reoptimizes: bool) -> bool {
+    matches!(name, "mass" | "shaft-profile") || (name == "sweep" && sweep_reoptimizes)
+}
+
 /// Runs `f` over `items` in parallel (rayon, input order), advancing the reporter once per
-/// item.
+/// item ([`crate::parallel::par_map`] without an interrupt flag: the experiments stop at
+/// their own safe points).
 pub fn par_map<T: Sync, R: Send>(
     runner: &Runner,
     items: &[T],
     f: impl Fn(&T) -> R + Sync,
 ) -> Vec<R> {
-    use rayon::prelude::*;
-    items
-        .par_iter()
-        .map(|it| {
-            let r = f(it);
-            runner.reporter.advance(1);
-            r
-        })
-        .collect()
+    let tick = || runner.reporter.advance(1);
+    crate::parallel::par_map(items, crate::parallel::BatchControl::ticking(&tick), f)
+        .unwrap_or_else(|_| unreachable!("a batch without an interrupt flag is not interrupted"))
 }
 
 #[cfg(test)]

@@ -152,13 +152,13 @@ pub fn face_map(
         .iter()
         .flat_map(|&z| heel_toe_mm.iter().map(move |&y| (y, z)))
         .collect();
-    let results: Vec<Result<f64, String>> = par_map(points.clone(), control, |(y, z)| {
+    let results: Vec<Result<f64, String>> = par_map(&points[..], control, |&(y, z)| {
         let d = Delivery {
             impact_heel_toe_mm: y,
             impact_vertical_mm: z,
             ..delivery.clone()
         };
-        let r = model
+        model
             .simulate(&d, "delivery", ImpactRecording::OutcomesOnly)
             .map_err(|e| e.to_string())
             .and_then(|o| {
@@ -168,8 +168,7 @@ pub fn face_map(
                     _ => None,
                 };
                 Ok(quantity.value(&o, f.as_ref()))
-            });
-        r
+            })
     })?;
     let mut failures = Vec::new();
     let values = results
