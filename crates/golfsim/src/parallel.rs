@@ -41,7 +41,8 @@ impl<'a> BatchControl<'a> {
     }
 }
 
-/// A batch stopped by its interrupt flag before every item had run.
+/// A batch whose interrupt flag was raised before it returned (some items may not have run;
+/// all may have, if the flag came after the last one started).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("interrupted after {done} of {total} items")]
 pub struct Interrupted {

@@ -262,16 +262,14 @@ fn flexible_full_club_exp_rk4_default_and_ros34pw2_match_dp45_within_0p01_kmh_1_
         impact.full_club.ritz_coordinates = counts;
         let base = full_club(&impact);
         let default = ImpactSolverParams::default();
-        assert_eq!(
-            base.attached().integration(),
-            (
-                default.flexible_method,
-                default.flexible_rtol,
-                default.flexible_atol
-            ),
-        );
-        // The same numbers as the rigid models' since 2026-12-25, so tell them apart.
+        // The defaults of the rigid and the flexible settings agree since 2026-12-25, so
+        // every one of the six is marked with a value of its own: a flexible shaft must take
+        // the three flexible_* ones.
         let marked = ImpactSolverParams {
+            method: Method::DormandPrince45,
+            rtol: 3e-6,
+            atol: 4e-8,
+            flexible_method: Method::ExpRk4,
             flexible_rtol: 1.25e-5,
             flexible_atol: 2.5e-7,
             ..default.clone()
